@@ -1,0 +1,284 @@
+// meshseq._core: the C++ core seen from Python, numpy arrays in and out.
+// The algorithm lives in cpp/meshseq/; this file only converts.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "meshseq/fit/horn.h"
+#include "meshseq/fit/stretch_fit.h"
+#include "meshseq/io/mesh_io.h"
+#include "meshseq/io/sequence_input.h"
+#include "meshseq/output/output_dir.h"
+#include "meshseq/output/palette.h"
+#include "meshseq/report/json_report.h"
+#include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/thresholds.h"
+
+namespace py = pybind11;
+using namespace meshseq;
+
+namespace {
+
+using F64 = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using I32 = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+std::vector<Eigen::Vector3d> to_points(const F64& a, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 3) throw std::invalid_argument(std::string(what) + " must be an (n, 3) array");
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(a.shape(0)));
+  auto r = a.unchecked<2>();
+  for (py::ssize_t k = 0; k < a.shape(0); ++k) out[k] = {r(k, 0), r(k, 1), r(k, 2)};
+  return out;
+}
+
+TriangleMesh to_mesh(const F64& V, const I32& F) {
+  TriangleMesh m;
+  m.V = to_points(V, "vertices");
+  if (F.ndim() != 2 || F.shape(1) != 3) throw std::invalid_argument("triangles must be an (m, 3) array");
+  auto r = F.unchecked<2>();
+  const long long n = static_cast<long long>(m.V.size());
+  m.F.resize(static_cast<std::size_t>(F.shape(0)));
+  for (py::ssize_t k = 0; k < F.shape(0); ++k)
+    for (int j = 0; j < 3; ++j) {
+      const int i = r(k, j);
+      if (i < 0 || i >= n) throw std::invalid_argument("triangle " + std::to_string(k) + " has vertex index out of range");
+      m.F[k][j] = i;
+    }
+  return m;
+}
+
+py::array_t<double> from_points(const std::vector<Eigen::Vector3d>& P) {
+  py::array_t<double> a({static_cast<py::ssize_t>(P.size()), static_cast<py::ssize_t>(3)});
+  auto w = a.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < P.size(); ++k)
+    for (int j = 0; j < 3; ++j) w(k, j) = P[k](j);
+  return a;
+}
+
+py::array_t<double> from_matrix(const Eigen::Matrix3d& M) {
+  py::array_t<double> a({3, 3});
+  auto w = a.mutable_unchecked<2>();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) w(i, j) = M(i, j);
+  return a;
+}
+py::array_t<double> from_vector(const Eigen::Vector3d& v) {
+  py::array_t<double> a(3);
+  auto w = a.mutable_unchecked<1>();
+  for (int j = 0; j < 3; ++j) w(j) = v(j);
+  return a;
+}
+
+FitSums sums_of_arrays(const F64& X, const F64& Y) {
+  const auto x = to_points(X, "X"), y = to_points(Y, "Y");
+  if (x.size() != y.size()) throw std::invalid_argument("X and Y must have the same length");
+  FitSums S;
+  for (std::size_t k = 0; k < x.size(); ++k) S.add(x[k], y[k]);
+  return S;
+}
+
+py::dict motion_dict(const Motion& m) {
+  py::dict d;
+  d["rotation"] = from_matrix(m.R);
+  d["translation"] = from_vector(m.b);
+  d["linear"] = from_matrix(m.L);
+  d["stretch"] = m.s;
+  d["axis"] = from_vector(m.a);
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, mod) {
+  mod.doc() = "meshseq C++ core: mesh I/O, Horn fits, segmentation, projection, remapping";
+  py::register_exception<MeshError>(mod, "MeshError", PyExc_ValueError);
+
+  mod.def(
+      "read_mesh",
+      [](const std::string& path) {
+        TriangleMesh m;
+        {
+          py::gil_scoped_release nogil;
+          m = read_mesh(path);
+        }
+        py::array_t<int> F({static_cast<py::ssize_t>(m.F.size()), static_cast<py::ssize_t>(3)});
+        auto w = F.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < m.F.size(); ++k)
+          for (int j = 0; j < 3; ++j) w(k, j) = m.F[k][j];
+        return py::make_tuple(from_points(m.V), F);
+      },
+      py::arg("path"), "Read an OBJ, OFF or PLY mesh: (V (n,3) float64, F (m,3) int32). Raises MeshError.");
+
+  mod.def("expand_inputs", &expand_inputs, py::arg("args"),
+          "Mesh files of a sequence in frame order from files, directories and glob patterns.");
+
+  py::class_<OutputDir>(mod, "OutputDir")
+      .def(py::init<const std::string&>(), py::arg("out"))
+      .def("path", &OutputDir::path, py::arg("name"))
+      .def("commit", &OutputDir::commit)
+      .def("discard", &OutputDir::discard);
+
+  mod.def(
+      "segmentation_json",
+      [](const Segmenter& seg, const std::vector<std::size_t>& vertex_counts, const std::vector<std::string>& inputs,
+         double diag, bool t_static_derived, bool t_transf_derived, const py::dict& thresholds,
+         const std::string& extra) {
+        Report r;
+        r.vertex_counts = vertex_counts;
+        r.inputs = inputs;
+        r.diag = diag;
+        r.t_static_derived = t_static_derived;
+        r.t_transf_derived = t_transf_derived;
+        auto get = [&](const char* k) { return thresholds.contains(k) ? thresholds[k].cast<double>() : 0.0; };
+        r.thresholds.t_static = get("t_static");
+        r.thresholds.t_transf = get("t_transf");
+        r.thresholds.noise = get("noise");
+        r.thresholds.ring_p90 = get("ring_p90");
+        r.thresholds.diag = diag;
+        r.thresholds.samples = static_cast<std::size_t>(get("samples"));
+        r.thresholds.moving_samples = static_cast<std::size_t>(get("moving_samples"));
+        r.extra = extra;
+        return segmentation_json(seg, r);
+      },
+      py::arg("segmenter"), py::arg("vertex_counts"), py::arg("inputs"), py::arg("diag"), py::arg("t_static_derived"),
+      py::arg("t_transf_derived"), py::arg("thresholds"), py::arg("extra") = "{}",
+      "The segmentation.json document of a finished Segmenter.");
+
+  mod.def(
+      "write_ply",
+      [](const std::string& path, const F64& V, const I32& F, const I32& cluster,
+         const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& colours) {
+        const TriangleMesh m = to_mesh(V, F);
+        std::vector<int> c(cluster.data(), cluster.data() + cluster.size());
+        if (c.size() != m.V.size()) throw std::invalid_argument("cluster must have one entry per vertex");
+        if (colours.ndim() != 2 || colours.shape(0) != static_cast<py::ssize_t>(m.V.size()) || colours.shape(1) != 3)
+          throw std::invalid_argument("colours must be an (n, 3) uint8 array");
+        std::vector<std::array<std::uint8_t, 3>> rgb(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k)
+          for (int j = 0; j < 3; ++j) rgb[k][j] = colours.data()[3 * k + j];
+        py::gil_scoped_release nogil;
+        write_ply(path, m, c, rgb);
+      },
+      py::arg("path"), py::arg("vertices"), py::arg("triangles"), py::arg("cluster"), py::arg("colours"),
+      "Write a binary PLY with per-vertex colours (n,3 uint8) and an int vertex property 'cluster'.");
+
+  mod.def(
+      "cluster_palette",
+      [](const I32& F, const I32& labels) {
+        std::vector<int> l(labels.data(), labels.data() + labels.size());
+        if (F.ndim() != 2 || F.shape(1) != 3) throw std::invalid_argument("triangles must be an (m, 3) array");
+        std::vector<std::array<int, 3>> tris;
+        auto r = F.unchecked<2>();
+        for (py::ssize_t k = 0; k < F.shape(0); ++k) {
+          for (int j = 0; j < 3; ++j)
+            if (r(k, j) < 0 || r(k, j) >= static_cast<int>(l.size()))
+              throw std::invalid_argument("triangle index out of range");
+          tris.push_back({r(k, 0), r(k, 1), r(k, 2)});
+        }
+        const auto pal = cluster_palette(Adjacency(l.size(), tris), l);
+        py::dict out;
+        for (const auto& [id, rgb] : pal) out[py::int_(id)] = py::make_tuple(rgb[0], rgb[1], rgb[2]);
+        return out;
+      },
+      py::arg("triangles"), py::arg("labels"),
+      "Colour of each cluster id (dict id -> (r, g, b)), adjacent clusters apart (Kelly's 20 colours).");
+
+  mod.def(
+      "fit_rigid", [](const F64& X, const F64& Y) { return motion_dict(fit_rigid(sums_of_arrays(X, Y))); },
+      py::arg("X"), py::arg("Y"), "Horn's best rigid motion Y ~ R X + t: dict rotation, translation.");
+  mod.def(
+      "fit_stretch", [](const F64& X, const F64& Y) { return motion_dict(fit_stretch(sums_of_arrays(X, Y))); },
+      py::arg("X"), py::arg("Y"), "Best uniaxial stretch Y ~ R (I + (s-1) a a^T)(X - c) + ...: dict.");
+
+  py::class_<Params>(mod, "Params")
+      .def(py::init<>())
+      .def_readwrite("t_static", &Params::t_static)
+      .def_readwrite("t_transf", &Params::t_transf)
+      .def_property(
+          "error", [](const Params& p) { return to_string(p.error); },
+          [](Params& p, const std::string& e) { p.error = parse_error_type(e); })
+      .def_readwrite("neighbours", &Params::neighbours)
+      .def_readwrite("min_cluster", &Params::min_cluster);
+
+  py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
+      .def(py::init([](const F64& V, const I32& F) { return new ThresholdEstimator(to_mesh(V, F)); }),
+           py::arg("vertices"), py::arg("triangles"))
+      .def(
+          "add_step",
+          [](ThresholdEstimator& t, const F64& X, const F64& D) {
+            const auto x = to_points(X, "X"), d = to_points(D, "D");
+            py::gil_scoped_release nogil;
+            t.add_step(x, d);
+          },
+          py::arg("X"), py::arg("D"))
+      .def("estimate", [](const ThresholdEstimator& t) {
+        const Thresholds r = t.estimate();
+        py::dict d;
+        d["t_static"] = r.t_static;
+        d["t_transf"] = r.t_transf;
+        d["noise"] = r.noise;
+        d["ring_p90"] = r.ring_p90;
+        d["diag"] = r.diag;
+        d["samples"] = r.samples;
+        d["moving_samples"] = r.moving_samples;
+        return d;
+      });
+
+  py::class_<Segmenter>(mod, "Segmenter")
+      .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),
+           py::arg("vertices"), py::arg("triangles"), py::arg("params"))
+      .def(
+          "add_step",
+          [](Segmenter& s, const F64& X, const F64& D) {
+            const auto x = to_points(X, "X"), d = to_points(D, "D");
+            py::gil_scoped_release nogil;
+            s.add_step(x, d);
+          },
+          py::arg("X"), py::arg("D"),
+          "Step i: X (n,3) positions at frame i of the frame-0 vertices, D (n,3) their displacements.")
+      .def_property_readonly("steps", &Segmenter::steps)
+      .def("labels", [](const Segmenter& s) { auto l = s.labels(); return py::array_t<int>(l.size(), l.data()); })
+      .def("reconstruction_rmse", &Segmenter::reconstruction_rmse)
+      .def("clusters", [](const Segmenter& s) {
+        py::list out;
+        for (const auto& r : s.clusters()) {
+          if (r.size == 0) continue;  // made and merged away at the same step
+          py::dict d;
+          d["id"] = r.id;
+          d["kind"] = to_string(r.kind);
+          d["first_frame"] = r.first_frame;
+          d["last_frame"] = r.last_frame;
+          d["parent"] = r.parent < 0 ? py::object(py::none()) : py::object(py::int_(r.parent));
+          d["size"] = r.size;
+          d["alive"] = r.alive;
+          py::list motions;
+          for (const auto& sm : r.motions) {
+            py::dict m = motion_dict(sm.motion);
+            m["frame"] = sm.frame;
+            m["kind"] = to_string(sm.kind);
+            motions.append(m);
+          }
+          d["motions"] = motions;
+          out.append(d);
+        }
+        return out;
+      })
+      .def("events", [](const Segmenter& s) {
+        py::list out;
+        for (const auto& e : s.events()) {
+          py::dict d;
+          d["frame"] = e.frame;
+          d["cluster"] = e.cluster;
+          if (e.type == Event::Type::created) {
+            d["type"] = "created";
+            d["parent"] = e.parent < 0 ? py::object(py::none()) : py::object(py::int_(e.parent));
+            d["kind"] = to_string(e.kind);
+          } else {
+            d["type"] = "kind_change";
+            d["from"] = to_string(e.before);
+            d["kind"] = to_string(e.kind);
+          }
+          out.append(d);
+        }
+        return out;
+      });
+}

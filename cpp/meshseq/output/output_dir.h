@@ -1,0 +1,33 @@
+// OutputDir: all-or-nothing writing of an output folder.
+//
+// OutputDir(out)  checks that OUT can be made (its parent exists and is writable, OUT is
+//                 not a file) and creates a private staging folder beside it; throws
+//                 MeshError "OUT: problem" otherwise, before any work is done.
+// path(name)      where to write `name` in the staging folder.
+// discard()       drops what was staged, leaving OUT as it was.
+// commit()        moves every staged entry into OUT (created if needed), replacing the
+//                 entries of the same name; the staging folder is removed.
+// The destructor removes the staging folder if commit() was never reached, so a failed
+// run leaves OUT as it was.
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace meshseq {
+
+class OutputDir {
+ public:
+  explicit OutputDir(const std::string& out);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  std::string path(const std::string& name) const;
+  void commit();
+  void discard();  // removes the staging folder now (what the destructor does)
+
+ private:
+  std::filesystem::path out_, stage_;
+  bool committed_ = false;
+};
+
+}  // namespace meshseq

@@ -1,0 +1,32 @@
+// Adjacency: vertex neighbourhoods of a triangle mesh in compressed rows.
+//
+// Built from the triangle list F (#F by 3 vertex indices into 0..n-1), so that it holds
+// for any triangle soup, manifold or not (Surface_mesh refuses non-manifold faces).
+// neighbours(v) lists the vertices sharing an edge with v, each once.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace meshseq {
+
+class Adjacency {
+ public:
+  Adjacency() = default;
+  Adjacency(std::size_t n, const std::vector<std::array<int, 3>>& F);
+  std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  struct Range {
+    const int* b;
+    const int* e;
+    const int* begin() const { return b; }
+    const int* end() const { return e; }
+    std::size_t size() const { return static_cast<std::size_t>(e - b); }
+  };
+  Range neighbours(int v) const { return {nbr_.data() + offsets_[v], nbr_.data() + offsets_[v + 1]}; }
+
+ private:
+  std::vector<std::int64_t> offsets_;
+  std::vector<int> nbr_;
+};
+
+}  // namespace meshseq

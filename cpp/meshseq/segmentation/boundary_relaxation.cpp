@@ -1,0 +1,90 @@
+#include "meshseq/segmentation/boundary_relaxation.h"
+
+#include <algorithm>
+#include <map>
+
+#include "meshseq/segmentation/decompose.h"
+
+namespace meshseq {
+
+namespace {
+
+// Pieces of a slot cut off from its largest part rejoin their most connected neighbour.
+void reconnect(const Adjacency& adj, const StepPoints& P, std::vector<int>& label, const std::vector<ClusterKind>& kinds,
+               const std::vector<int>& slots, double t_static) {
+  for (int s : slots) {
+    std::vector<int> members;
+    for (std::size_t v = 0; v < label.size(); ++v)
+      if (label[v] == s) members.push_back(static_cast<int>(v));
+    auto comps = connected_components(adj, members);
+    if (comps.size() <= 1) continue;
+    std::size_t big = 0;
+    for (std::size_t k = 1; k < comps.size(); ++k)
+      if (comps[k].size() > comps[big].size()) big = k;
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      if (k == big) continue;
+      bool still = true;
+      for (int v : comps[k]) still = still && (P.Y[v] - P.X[v]).norm() < t_static;
+      std::map<int, int> shared;
+      for (int v : comps[k])
+        for (int u : adj.neighbours(v))
+          if (label[u] >= 0 && label[u] != s && (still || kinds[label[u]] != ClusterKind::static_)) ++shared[label[u]];
+      if (shared.empty()) continue;
+      const int to = std::max_element(shared.begin(), shared.end(),
+                                      [](const auto& a, const auto& b) { return a.second < b.second; })
+                         ->first;
+      for (int v : comps[k]) label[v] = to;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vector<int>& label,
+                             const std::vector<ClusterKind>& kinds, const std::vector<char>& active, double t_static,
+                             int rounds) {
+  const std::size_t n = adj.size(), slots = kinds.size();
+  std::size_t moved_total = 0;
+  std::vector<char> touched_slot(slots, 0);
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<FitSums> sums(slots);
+    for (std::size_t v = 0; v < n; ++v)
+      if (label[v] >= 0) sums[label[v]].add(P.X[v], P.Y[v]);
+    std::vector<Motion> motion(slots);
+    for (std::size_t s = 0; s < slots; ++s) motion[s] = fit_motion(kinds[s], sums[s]);
+    std::vector<int> next = label;
+    std::size_t moved = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      const int own = label[v];
+      if (own < 0) continue;
+      const bool still = (P.Y[v] - P.X[v]).norm() < t_static;
+      int best = own;
+      double best_r = (motion[own].apply(P.X[v]) - P.Y[v]).norm();
+      for (int u : adj.neighbours(static_cast<int>(v))) {
+        const int c = label[u];
+        if (c < 0 || c == own || c == best || !(active[c] || active[own])) continue;
+        if (kinds[c] == ClusterKind::static_ && !still) continue;
+        const double rc = (motion[c].apply(P.X[v]) - P.Y[v]).norm();
+        if (rc < best_r) {
+          best_r = rc;
+          best = c;
+        }
+      }
+      if (best != own && sums[own].n > 1) {
+        next[v] = best;
+        ++moved;
+        touched_slot[own] = touched_slot[best] = 1;
+      }
+    }
+    label.swap(next);
+    moved_total += moved;
+    if (!moved) break;
+  }
+  std::vector<int> changed;
+  for (std::size_t s = 0; s < slots; ++s)
+    if (touched_slot[s]) changed.push_back(static_cast<int>(s));
+  if (!changed.empty()) reconnect(adj, P, label, kinds, changed, t_static);
+  return moved_total;
+}
+
+}  // namespace meshseq

@@ -1,0 +1,27 @@
+// Params: every option of the segmentation, one name from the command line
+// (--t-static, --t-transf, --error, --neighbours, --min-cluster) to this struct.
+//
+// t_static     a vertex is static when its displacement norm is below it (input units)
+// t_transf     largest residual tolerated for a point of a rigid or stretched cluster
+//              (input units); the paper's T_transf
+// error        E_T: the error that orders clusters while growing and decides whether a
+//              cluster still holds at a later step (paper 4.3)
+// neighbours   n of the extended cluster: the n nearest outside vertices (paper: 3)
+// min_cluster  clusters under this fraction of the vertices are merged into the
+//              neighbour whose motion fits them best (paper: 3 %)
+// The command line takes t_static and t_transf as fractions of frame 0's bounding-box
+// diagonal and resolves them; this struct always holds input units.
+#pragma once
+#include "meshseq/fit/residuals.h"
+
+namespace meshseq {
+
+struct Params {
+  double t_static = 0.0;
+  double t_transf = 0.0;
+  ErrorType error = ErrorType::difference;
+  int neighbours = 3;
+  double min_cluster = 0.03;
+};
+
+}  // namespace meshseq

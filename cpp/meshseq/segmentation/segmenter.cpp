@@ -1,0 +1,329 @@
+#include "meshseq/segmentation/segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "meshseq/segmentation/boundary_relaxation.h"
+#include "meshseq/segmentation/decompose.h"
+
+namespace meshseq {
+
+namespace {
+Eigen::Vector3d eig(const Point3& p) { return {p.x(), p.y(), p.z()}; }
+Point3 pt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+Segmenter::Segmenter(const TriangleMesh& frame0, const Params& p)
+    : p_(p), mesh_(to_surface_mesh(frame0)), adj_(frame0.V.size(), frame0.F) {
+  if (frame0.V.empty()) throw std::invalid_argument("frame 0 has no vertex");
+  centre_.setZero();
+  for (const auto& v : frame0.V) centre_ += v;
+  centre_ /= static_cast<double>(frame0.V.size());
+  tracked_ = mesh_.add_property_map<VertexIndex, Point3>("v:tracked", Point3(0, 0, 0)).first;
+  displacement_ = mesh_.add_property_map<VertexIndex, Vector3>("v:displacement", Vector3(0, 0, 0)).first;
+  cluster_ = mesh_.add_property_map<VertexIndex, int>("v:cluster", -1).first;
+  reposed_ = mesh_.add_property_map<VertexIndex, Point3>("v:reposed", Point3(0, 0, 0)).first;
+  for (auto v : mesh_.vertices()) reposed_[v] = mesh_.point(v);
+}
+
+int Segmenter::new_record(ClusterKind kind, int parent, std::size_t size) {
+  ClusterRecord r;
+  r.id = static_cast<int>(records_.size());
+  r.kind = kind;
+  r.first_frame = step_;
+  r.last_frame = step_;
+  r.parent = parent;
+  r.size = size;
+  records_.push_back(r);
+  return r.id;
+}
+
+bool Segmenter::holds(const Live& c, const StepPoints& P) const {
+  switch (c.kind) {
+    case ClusterKind::static_:
+      for (int v : c.members)
+        if ((P.Y[v] - P.X[v]).norm() >= p_.t_static) return false;
+      return true;
+    case ClusterKind::stretched:
+      return is_stretched(c.members, sums_of(c.members, P), P, p_, p_.error);
+    case ClusterKind::rigid: {
+      const Motion m = fit_rigid(sums_of(c.members, P));
+      return residual_stats(m, c.members, P.X, P.Y).error(p_.error) <= p_.t_transf;
+    }
+  }
+  return false;
+}
+
+// A cluster that no longer holds is kept whole when one new motion explains all of it:
+// every point, so the test takes the largest residual whatever the error type.
+bool Segmenter::whole_kind(const Live& c, const StepPoints& P, ClusterKind& kind) const {
+  bool all_still = true;
+  for (int v : c.members)
+    if ((P.Y[v] - P.X[v]).norm() >= p_.t_static) {
+      all_still = false;
+      break;
+    }
+  if (all_still) {
+    kind = ClusterKind::static_;
+    return c.kind != kind;
+  }
+  const FitSums S = sums_of(c.members, P);
+  // A static cluster changes kind only if it moves as a whole: a few vertices over
+  // t_static at its edge are split off by the decomposition instead.
+  if (c.kind == ClusterKind::static_) {
+    const Motion m = fit_rigid(S);
+    double moved = 0.0;
+    for (int v : c.members) moved += (m.apply(P.X[v]) - P.X[v]).norm();
+    if (moved < p_.t_static * static_cast<double>(c.members.size())) return false;
+  }
+  if (c.kind != ClusterKind::rigid &&
+      residual_stats(fit_rigid(S), c.members, P.X, P.Y).max <= p_.t_transf) {
+    kind = ClusterKind::rigid;
+    return true;
+  }
+  if (c.kind != ClusterKind::stretched && is_stretched(c.members, S, P, p_, ErrorType::max)) {
+    kind = ClusterKind::stretched;
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::vector<int>> Segmenter::neighbour_slots(const std::vector<int>& slot_of) const {
+  std::vector<std::vector<int>> nb(live_.size());
+  for (std::size_t s = 0; s < live_.size(); ++s) {
+    for (int v : live_[s].members)
+      for (int u : adj_.neighbours(v))
+        if (slot_of[u] >= 0 && slot_of[u] != static_cast<int>(s)) nb[s].push_back(slot_of[u]);
+    std::sort(nb[s].begin(), nb[s].end());
+    nb[s].erase(std::unique(nb[s].begin(), nb[s].end()), nb[s].end());
+  }
+  return nb;
+}
+
+void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
+  std::vector<Live> next;
+  for (auto& c : live_) {
+    if (holds(c, P)) {
+      next.push_back(std::move(c));
+      touched.push_back(0);
+      continue;
+    }
+    ClusterKind kind;
+    if (whole_kind(c, P, kind)) {  // kept whole, its new kind recorded (paper 4.5)
+      events_.push_back(Event{Event::Type::kind_change, step_, c.id, -1, kind, c.kind});
+      c.kind = kind;
+      next.push_back(std::move(c));
+      touched.push_back(0);
+      continue;
+    }
+    std::vector<Piece> pieces = decompose(adj_, c.members, P, p_);
+    // One piece continues the cluster and keeps its id (paper Fig. 3): by preference a
+    // piece not too small to stand (min_cluster), of the cluster's kind, that its previous
+    // motion still explains within t_transf; then the largest of its kind; then the
+    // largest (its kind change recorded).
+    const std::size_t min_size = static_cast<std::size_t>(std::ceil(p_.min_cluster * static_cast<double>(adj_.size())));
+    int keep = -1, keep_rank = -1;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const bool same = pieces[k].kind == c.kind;
+      const bool explained =
+          same && (c.kind != ClusterKind::rigid ||
+                   residual_stats(c.motion, pieces[k].members, P.X, P.Y).error(p_.error) <= p_.t_transf);
+      const int rank = (pieces[k].members.size() >= min_size ? 4 : 0) + (explained ? 2 : same ? 1 : 0);
+      if (rank > keep_rank || (rank == keep_rank && pieces[k].members.size() > pieces[keep].members.size())) {
+        keep = static_cast<int>(k);
+        keep_rank = rank;
+      }
+    }
+    if (keep >= 0 && pieces[keep].kind != c.kind)
+      events_.push_back(Event{Event::Type::kind_change, step_, c.id, -1, pieces[keep].kind, c.kind});
+    if (keep < 0) {
+      records_[c.id].last_frame = step_ - 1;
+      records_[c.id].alive = false;
+    }
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const int id = static_cast<int>(k) == keep ? c.id : new_record(pieces[k].kind, c.id, pieces[k].members.size());
+      next.push_back(Live{id, pieces[k].kind, std::move(pieces[k].members), c.motion});
+      touched.push_back(1);
+    }
+  }
+  live_ = std::move(next);
+}
+
+// Clusters under min_cluster of the vertices, made at this step, join the neighbour whose
+// motion maps them best (largest residual), smallest first (paper 4.4).
+void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
+  const std::size_t n = adj_.size();
+  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p_.min_cluster * static_cast<double>(n)));
+  std::vector<int> slot_of(n, -1);
+  for (std::size_t s = 0; s < live_.size(); ++s)
+    for (int v : live_[s].members) slot_of[v] = static_cast<int>(s);
+  std::vector<FitSums> sums(live_.size());
+  for (std::size_t s = 0; s < live_.size(); ++s) sums[s] = sums_of(live_[s].members, P);
+  std::vector<std::vector<int>> nb = neighbour_slots(slot_of);
+  std::vector<char> dead(live_.size(), 0);
+
+  while (true) {
+    int small = -1;
+    for (std::size_t s = 0; s < live_.size(); ++s)
+      if (!dead[s] && touched[s] && live_[s].members.size() < min_size && !nb[s].empty() &&
+          (small < 0 || live_[s].members.size() < live_[small].members.size()))
+        small = static_cast<int>(s);
+    if (small < 0) break;
+    // A piece that moves goes to a moving neighbour when it has one: a static cluster that
+    // took it would fail its check at the next step.
+    bool still = true;
+    for (int v : live_[small].members)
+      if ((P.Y[v] - P.X[v]).norm() >= p_.t_static) {
+        still = false;
+        break;
+      }
+    bool moving_neighbour = false;
+    for (int t : nb[small]) moving_neighbour = moving_neighbour || live_[t].kind != ClusterKind::static_;
+    int target = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int t : nb[small]) {
+      if (!still && moving_neighbour && live_[t].kind == ClusterKind::static_) continue;
+      const Motion m = fit_motion(live_[t].kind, sums[t]);
+      const double e = residual_stats(m, live_[small].members, P.X, P.Y).max;
+      if (e < best) {
+        best = e;
+        target = t;
+      }
+    }
+    Live& S = live_[small];
+    Live& T = live_[target];
+    for (int v : S.members) slot_of[v] = target;
+    T.members.insert(T.members.end(), S.members.begin(), S.members.end());
+    sums[target] += sums[small];
+    S.members.clear();
+    dead[small] = 1;
+    for (int u : nb[small]) {
+      auto& un = nb[u];
+      std::replace(un.begin(), un.end(), small, target);
+      std::sort(un.begin(), un.end());
+      un.erase(std::unique(un.begin(), un.end()), un.end());
+      un.erase(std::remove(un.begin(), un.end(), u), un.end());
+      if (u != target) nb[target].push_back(u);
+    }
+    auto& tn = nb[target];
+    tn.erase(std::remove(tn.begin(), tn.end(), small), tn.end());
+    std::sort(tn.begin(), tn.end());
+    tn.erase(std::unique(tn.begin(), tn.end()), tn.end());
+    nb[small].clear();
+    // A cluster that existed before this step and is absorbed ends here.
+    if (records_[S.id].first_frame < step_) {
+      records_[S.id].last_frame = step_ - 1;
+      records_[S.id].alive = false;
+    } else {
+      records_[S.id].alive = false;
+      records_[S.id].size = 0;  // never lived past its making: dropped below
+    }
+  }
+  std::vector<Live> kept;
+  std::vector<char> kept_touched;
+  for (std::size_t s = 0; s < live_.size(); ++s)
+    if (!dead[s]) {
+      kept.push_back(std::move(live_[s]));
+      kept_touched.push_back(touched[s]);
+    }
+  live_ = std::move(kept);
+  touched = std::move(kept_touched);
+}
+
+void Segmenter::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  const std::size_t n = adj_.size();
+  if (X.size() != n || D.size() != n)
+    throw std::invalid_argument("step " + std::to_string(step_) + ": expected " + std::to_string(n) +
+                                " positions and displacements");
+  Points Xc(n), Yc(n);
+  for (auto v : mesh_.vertices()) {
+    const std::size_t k = v.idx();
+    tracked_[v] = pt(X[k]);
+    displacement_[v] = Vector3(D[k].x(), D[k].y(), D[k].z());
+    Xc[k] = eig(tracked_[v]) - centre_;
+    Yc[k] = Xc[k] + D[k];
+  }
+  const StepPoints P{Xc, Yc};
+  std::vector<char> touched;
+  if (step_ == 0) {
+    std::vector<int> all(n);
+    for (std::size_t k = 0; k < n; ++k) all[k] = static_cast<int>(k);
+    for (auto& pc : decompose(adj_, all, P, p_)) {
+      const int id = new_record(pc.kind, -1, pc.members.size());
+      live_.push_back(Live{id, pc.kind, std::move(pc.members), Motion{}});
+      touched.push_back(1);
+    }
+  } else {
+    refine(P, touched);
+  }
+  merge_small(P, touched);
+  if (relax(P, touched)) merge_small(P, touched);
+
+  // Records, motions and the step-by-step re-posing of frame 0.
+  for (auto& c : live_) {
+    ClusterRecord& r = records_[c.id];
+    c.motion = fit_motion(c.kind, sums_of(c.members, P));
+    r.size = c.members.size();
+    r.last_frame = step_;
+    r.alive = true;
+    if (r.first_frame == step_)
+      events_.push_back(Event{Event::Type::created, step_, c.id, r.parent, c.kind, c.kind});
+    r.kind = c.kind;
+    if (c.kind != ClusterKind::static_) r.motions.push_back(StepMotion{step_, c.kind, c.motion.uncentred(centre_)});
+    for (int v : c.members) {
+      const VertexIndex vi(static_cast<Mesh::size_type>(v));
+      cluster_[vi] = c.id;
+      const Eigen::Vector3d z = c.motion.apply(eig(reposed_[vi]) - centre_);
+      reposed_[vi] = pt(z + centre_);
+      sse_ += (z - Yc[v]).squaredNorm();
+    }
+  }
+  sse_count_ += static_cast<double>(n);
+  ++step_;
+}
+
+// Boundaries of the clusters made or changed at this step move to the best-fitting side.
+bool Segmenter::relax(const StepPoints& P, std::vector<char>& touched) {
+  std::vector<char> active(live_.size(), 0);
+  std::vector<ClusterKind> kinds(live_.size());
+  std::vector<int> label(adj_.size(), -1);
+  bool any = false;
+  for (std::size_t s = 0; s < live_.size(); ++s) {
+    kinds[s] = live_[s].kind;
+    for (int v : live_[s].members) label[v] = static_cast<int>(s);
+    active[s] = s < touched.size() ? touched[s] : 0;
+    any = any || active[s];
+  }
+  if (!any || relax_boundaries(adj_, P, label, kinds, active, p_.t_static) == 0) return false;
+  for (auto& c : live_) c.members.clear();
+  for (std::size_t v = 0; v < label.size(); ++v)
+    if (label[v] >= 0) live_[label[v]].members.push_back(static_cast<int>(v));
+  std::vector<Live> kept;
+  std::vector<char> kept_touched;
+  for (std::size_t s = 0; s < live_.size(); ++s) {
+    Live& c = live_[s];
+    if (!c.members.empty()) {
+      kept.push_back(std::move(c));
+      kept_touched.push_back(touched[s]);
+    } else {
+      records_[c.id].alive = false;
+      if (records_[c.id].first_frame == step_) records_[c.id].size = 0;
+      else records_[c.id].last_frame = step_ - 1;
+    }
+  }
+  live_ = std::move(kept);
+  touched = std::move(kept_touched);
+  return true;
+}
+
+std::vector<int> Segmenter::labels() const {
+  std::vector<int> out(adj_.size(), -1);
+  for (auto v : mesh_.vertices()) out[v.idx()] = cluster_[v];
+  return out;
+}
+
+double Segmenter::reconstruction_rmse() const { return sse_count_ > 0 ? std::sqrt(sse_ / sse_count_) : 0.0; }
+
+}  // namespace meshseq

@@ -1,0 +1,104 @@
+// Segmenter: the on-the-fly segmentation of a sequence (paper 4.2-4.5).
+//
+// Construction  frame0: frame 0 (V, F); its connectivity defines neighbourhoods and the
+//               clusters are sets of its vertices, connected on it.
+//               p: resolved parameters (input units).
+// add_step(X, D)  step i (pair (i, i+1)): X[a] the position at frame i of frame-0 vertex
+//               a (the vertex it is tracked to), D[a] that vertex's displacement, so
+//               that X[a] + D[a] is its position at frame i+1. Both are #V(frame 0)
+//               long. Step 0 computes the initial segmentation; every later step
+//               checks each cluster and decomposes those that no longer hold.
+// Results       labels(): the cluster id of every frame-0 vertex after the last step;
+//               clusters(): every cluster ever created, by id (ClusterRecord), with
+//               size 0 for one made and merged away at the same step;
+//               events(): creations and kind changes, in step order;
+//               reconstruction_rmse(): frame 0 re-posed step by step by the motion of
+//               each vertex's cluster, RMS distance to X + D over all steps.
+// Per-vertex data are property maps of mesh(): "v:tracked" (Point3), "v:displacement"
+// (Vector3), "v:cluster" (int), "v:reposed" (Point3). Memory holds frame 0 and one step.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "meshseq/mesh.h"
+#include "meshseq/segmentation/adjacency.h"
+#include "meshseq/segmentation/cluster_merging.h"
+#include "meshseq/segmentation/params.h"
+
+namespace meshseq {
+
+struct StepMotion {
+  int frame;         // the step i: motion from frame i to frame i+1
+  ClusterKind kind;  // what the cluster did over that step
+  Motion motion;     // in input coordinates
+};
+
+// What happened at a step: a cluster was created (split from `parent`, or at step 0 by
+// the initial segmentation), or a whole cluster changed its kind of motion.
+struct Event {
+  enum class Type { created, kind_change } type;
+  int frame;
+  int cluster;
+  int parent;         // created: the cluster it split from (-1 at step 0)
+  ClusterKind kind;   // the kind it has from this step on
+  ClusterKind before; // kind_change: the kind it had
+};
+
+struct ClusterRecord {
+  int id = -1;
+  ClusterKind kind = ClusterKind::rigid;  // at its last step
+  int first_frame = 0;  // the step whose motion created it
+  int last_frame = 0;   // the last step it existed at
+  int parent = -1;      // -1 for none
+  std::size_t size = 0; // vertices, at its last step
+  bool alive = true;    // part of the final segmentation
+  std::vector<StepMotion> motions;  // one a step while rigid or stretched
+};
+
+class Segmenter {
+ public:
+  Segmenter(const TriangleMesh& frame0, const Params& p);
+  void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+
+  int steps() const { return step_; }
+  std::vector<int> labels() const;
+  const std::vector<ClusterRecord>& clusters() const { return records_; }
+  const std::vector<Event>& events() const { return events_; }
+  double reconstruction_rmse() const;
+  const Params& params() const { return p_; }
+  const Mesh& mesh() const { return mesh_; }
+  const Adjacency& adjacency() const { return adj_; }
+
+ private:
+  struct Live {
+    int id;
+    ClusterKind kind;
+    std::vector<int> members;
+    Motion motion;  // at the latest step, centred coordinates
+  };
+  bool holds(const Live& c, const StepPoints& P) const;
+  bool whole_kind(const Live& c, const StepPoints& P, ClusterKind& kind) const;
+  int new_record(ClusterKind kind, int parent, std::size_t size);
+  void refine(const StepPoints& P, std::vector<char>& touched);
+  void merge_small(const StepPoints& P, std::vector<char>& touched);
+  bool relax(const StepPoints& P, std::vector<char>& touched);
+  std::vector<std::vector<int>> neighbour_slots(const std::vector<int>& slot_of) const;
+
+  Params p_;
+  Mesh mesh_;
+  Adjacency adj_;
+  Eigen::Vector3d centre_;
+  Mesh::Property_map<VertexIndex, Point3> tracked_;
+  Mesh::Property_map<VertexIndex, Vector3> displacement_;
+  Mesh::Property_map<VertexIndex, int> cluster_;
+  Mesh::Property_map<VertexIndex, Point3> reposed_;
+  std::vector<Live> live_;
+  std::vector<ClusterRecord> records_;
+  std::vector<Event> events_;
+  int step_ = 0;
+  double sse_ = 0.0;
+  double sse_count_ = 0.0;
+};
+
+}  // namespace meshseq

@@ -1,0 +1,87 @@
+#include "meshseq/segmentation/thresholds.h"
+
+#include <algorithm>
+
+#include "meshseq/fit/horn.h"
+#include "meshseq/fit/residuals.h"
+
+namespace meshseq {
+
+namespace {
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+}  // namespace
+
+ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, std::size_t sample, std::size_t reservoir)
+    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), cap_(reservoir) {
+  const std::size_t n = frame0.V.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, sample));
+  std::vector<int> mark(n, -1);
+  for (std::size_t v = 0; v < n; v += stride) {
+    sample_.push_back(static_cast<int>(v));
+    std::vector<int> ring{static_cast<int>(v)};
+    mark[v] = static_cast<int>(v);
+    for (int u : adj_.neighbours(static_cast<int>(v))) {
+      if (mark[u] != static_cast<int>(v)) { mark[u] = static_cast<int>(v); ring.push_back(u); }
+      for (int w : adj_.neighbours(u))
+        if (mark[w] != static_cast<int>(v)) { mark[w] = static_cast<int>(v); ring.push_back(w); }
+    }
+    rings_.push_back(std::move(ring));
+  }
+}
+
+void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  for (std::size_t k = 0; k < sample_.size(); ++k) {
+    const int v = sample_[k];
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    const auto nb = adj_.neighbours(v);
+    for (int u : nb) mean += D[u];
+    Sample s;
+    s.noise = nb.size() ? (D[v] - mean / static_cast<double>(nb.size())).norm() : 0.0;
+    s.motion = D[v].norm();
+    // Rigid fit of the 2-ring, relative to v to keep the sums well conditioned.
+    FitSums S;
+    Points x, y;
+    for (int u : rings_[k]) {
+      x.push_back(X[u] - X[v]);
+      y.push_back(X[u] - X[v] + D[u]);
+      S.add(x.back(), y.back());
+    }
+    std::vector<int> idx(x.size());
+    for (std::size_t j = 0; j < idx.size(); ++j) idx[j] = static_cast<int>(j);
+    s.ring_max = residual_stats(fit_rigid(S), idx, x, y).max;
+    // Reservoir sampling keeps the pool bounded however long the sequence.
+    ++seen_;
+    if (pool_.size() < cap_) {
+      pool_.push_back(s);
+    } else {
+      std::uniform_int_distribution<std::size_t> pick(0, seen_ - 1);
+      const std::size_t j = pick(rng_);
+      if (j < cap_) pool_[j] = s;
+    }
+  }
+}
+
+Thresholds ThresholdEstimator::estimate() const {
+  Thresholds t;
+  t.diag = diag_;
+  t.samples = pool_.size();
+  std::vector<double> noise;
+  noise.reserve(pool_.size());
+  for (const auto& s : pool_) noise.push_back(s.noise);
+  t.noise = quantile(noise, 0.5);
+  t.t_static = std::max(4.0 * t.noise, 1e-5 * diag_);
+  std::vector<double> ring;
+  for (const auto& s : pool_)
+    if (s.motion >= t.t_static) ring.push_back(s.ring_max);
+  t.moving_samples = ring.size();
+  t.ring_p90 = quantile(ring, 0.90);
+  t.t_transf = std::max({t.ring_p90, t.t_static, 1e-4 * diag_});
+  return t;
+}
+
+}  // namespace meshseq

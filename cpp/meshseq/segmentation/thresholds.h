@@ -1,0 +1,65 @@
+// ThresholdEstimator: defaults for t_static and t_transf derived from the data.
+//
+// Construction  frame0 (V, F): a fixed sample of at most `sample` vertices and their
+//               2-rings on frame 0's mesh.
+// add_step(X, D)  the same arrays as Segmenter::add_step, one step at a time (a first
+//               pass over the sequence; memory is bounded by a reservoir of samples).
+// estimate()    Thresholds in input units, with the figures they came from:
+//   noise    median over samples and steps of |D_v - mean of D over v's neighbours|:
+//            a smooth motion (rigid, skinned, stretched) leaves it near 0, measurement
+//            noise does not.
+//   t_static = max(4 noise, 1e-5 diag): a static vertex moves no more than the noise
+//            (4 noise is about 9.4 sigma for Gaussian noise of sigma per coordinate: the
+//            largest of a million still vertices stays below it).
+//   ring_p90 90th percentile, over the samples that move (|D| >= t_static), of the largest
+//            residual of the best rigid fit of the sample's 2-ring: the non-rigidity of
+//            all but the 10 % least rigid neighbourhoods (smooth skinning deformation
+//            falls below it; sharp joints and stretched areas, the few % of an
+//            articulated surface where motions meet, above it).
+//   t_transf = max(ring_p90, t_static, 1e-4 diag): never below the noise, so that noise
+//            alone does not stop a rigid cluster from growing.
+// See docs/method.md ("Data-derived thresholds") for why these and not others.
+#pragma once
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "meshseq/mesh.h"
+#include "meshseq/segmentation/adjacency.h"
+
+namespace meshseq {
+
+struct Thresholds {
+  double t_static = 0.0;
+  double t_transf = 0.0;
+  double noise = 0.0;
+  double ring_p90 = 0.0;
+  double diag = 0.0;
+  std::size_t samples = 0;         // (vertex, step) samples behind noise
+  std::size_t moving_samples = 0;  // of them, moving: behind ring_p90
+};
+
+class ThresholdEstimator {
+ public:
+  explicit ThresholdEstimator(const TriangleMesh& frame0, std::size_t sample = 2000, std::size_t reservoir = 200000);
+  void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+  Thresholds estimate() const;
+
+ private:
+  struct Sample {
+    double noise;     // |D_v - mean D of neighbours|
+    double motion;    // |D_v|
+    double ring_max;  // largest residual of the rigid fit of the 2-ring
+  };
+  Adjacency adj_;
+  double diag_;
+  std::vector<int> sample_;
+  std::vector<std::vector<int>> rings_;
+  std::vector<Sample> pool_;
+  std::size_t cap_;
+  std::size_t seen_ = 0;
+  std::mt19937_64 rng_{12345};
+};
+
+}  // namespace meshseq

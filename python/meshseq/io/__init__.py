@@ -1,0 +1,1 @@
+"""Reading mesh sequences: frame discovery and frame sources."""

@@ -1,0 +1,1 @@
+"""Segmentation of a tracked sequence by the C++ core (paper Section 4)."""

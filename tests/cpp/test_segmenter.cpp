@@ -1,0 +1,101 @@
+// The segmenter on small hand-checkable meshes: a strip of quads whose halves move.
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "meshseq/segmentation/segmenter.h"
+
+using namespace meshseq;
+
+namespace {
+// A strip of nx by ny unit squares in the plane z = 0, two triangles each.
+TriangleMesh strip(int nx, int ny) {
+  TriangleMesh m;
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j) m.V.emplace_back(i, j, 0.0);
+  auto id = [&](int i, int j) { return i * (ny + 1) + j; };
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+Params params() {
+  Params p;
+  p.t_static = 1e-6;
+  p.t_transf = 1e-3;
+  p.error = ErrorType::max;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("Static half and translating half give two clusters of the right kinds", "[segmenter]") {
+  const TriangleMesh m = strip(10, 3);
+  Segmenter seg(m, params());
+  std::vector<Eigen::Vector3d> X = m.V, D(m.V.size(), Eigen::Vector3d::Zero());
+  for (std::size_t v = 0; v < X.size(); ++v)
+    if (X[v].x() > 5.0) D[v] = Eigen::Vector3d(0, 0, 0.5);
+  seg.add_step(X, D);
+  const auto labels = seg.labels();
+  std::set<int> left, right;
+  for (std::size_t v = 0; v < X.size(); ++v) (X[v].x() > 5.0 ? right : left).insert(labels[v]);
+  REQUIRE(left.size() == 1);
+  REQUIRE(right.size() == 1);
+  CHECK(*left.begin() != *right.begin());
+  CHECK(seg.clusters()[*left.begin()].kind == ClusterKind::static_);
+  CHECK(seg.clusters()[*right.begin()].kind == ClusterKind::rigid);
+  // The rigid cluster's motion is the translation.
+  const auto& mo = seg.clusters()[*right.begin()].motions.back().motion;
+  CHECK((mo.b - Eigen::Vector3d(0, 0, 0.5)).norm() < 1e-9);
+  CHECK((mo.R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+}
+
+TEST_CASE("A motion starting at a later step creates a cluster at that step", "[segmenter]") {
+  const TriangleMesh m = strip(12, 2);
+  Segmenter seg(m, params());
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 5; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d::Zero());
+    if (step >= 3) {
+      // Rotate the part x > 6 about the line x = 6, y axis, by 0.2 rad a step.
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (m.V[v].x() > 6.0) {
+          const Eigen::Vector3d c(6, X[v].y(), 0);
+          D[v] = (R * (X[v] - c) + c) - X[v];
+        }
+    }
+    seg.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto labels = seg.labels();
+  const int moving = labels[m.V.size() - 1], still = labels[0];
+  REQUIRE(moving != still);
+  CHECK(seg.clusters()[moving].first_frame == 3);
+  CHECK(seg.clusters()[moving].parent == still);
+  CHECK(seg.clusters()[moving].kind == ClusterKind::rigid);
+  CHECK(seg.clusters()[still].kind == ClusterKind::static_);
+  CHECK(seg.clusters()[still].first_frame == 0);
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(labels[v] == (m.V[v].x() > 6.0 ? moving : still));
+}
+
+TEST_CASE("A uniformly stretched strip is labelled stretched, a translated one rigid", "[segmenter]") {
+  const TriangleMesh m = strip(20, 2);
+  for (bool stretch : {true, false}) {
+    Segmenter seg(m, params());
+    std::vector<Eigen::Vector3d> D(m.V.size());
+    for (std::size_t v = 0; v < D.size(); ++v)
+      D[v] = stretch ? Eigen::Vector3d(0.3 + 0.05 * m.V[v].x(), 0, 0) : Eigen::Vector3d(0.5, 0, 0);
+    seg.add_step(m.V, D);
+    const auto labels = seg.labels();
+    CHECK(std::set<int>(labels.begin(), labels.end()).size() == 1);
+    CHECK(seg.clusters()[labels[0]].kind == (stretch ? ClusterKind::stretched : ClusterKind::rigid));
+  }
+}
+
+TEST_CASE("Steps of the wrong length are refused", "[segmenter]") {
+  const TriangleMesh m = strip(2, 2);
+  Segmenter seg(m, params());
+  CHECK_THROWS_AS(seg.add_step(std::vector<Eigen::Vector3d>(3), std::vector<Eigen::Vector3d>(3)), std::invalid_argument);
+}

@@ -1,0 +1,103 @@
+"""The output folder: segmentation.json, labels.npz, frames/*.ply, preview.png."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import meshseq
+from meshseq.output.png import decode_png_size
+
+
+def ply_header(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    return data[: data.index(b"end_header")].decode()
+
+
+def read_ply_cluster(path):
+    """The 'cluster' vertex property of a meshseq PLY (x y z float, rgb uchar, cluster int)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    head = data[: data.index(b"end_header\n") + len(b"end_header\n")]
+    n = int(head.split(b"element vertex ")[1].split(b"\n")[0])
+    rec = np.dtype([("xyz", "<f4", 3), ("rgb", "u1", 3), ("cluster", "<i4")])
+    return np.frombuffer(data, dtype=rec, count=n, offset=len(head))
+
+
+@pytest.fixture(scope="module")
+def demo_out(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo") / "out"
+    proc = subprocess.run([sys.executable, "-m", "meshseq", "demo", "-o", str(out), "--quiet", "--frames", "10"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return out, proc.stdout
+
+
+def test_demo_reports_agreement(demo_out):
+    _, stdout = demo_out
+    ari = float(stdout.split("adjusted Rand index against the truth:")[1].split()[0])
+    assert ari >= 0.95
+
+
+def test_json_document(demo_out):
+    out, _ = demo_out
+    doc = json.loads((out / "segmentation.json").read_text())
+    assert doc["frames"] == 10 and len(doc["vertex_counts"]) == 10
+    p = doc["parameters"]
+    for key in ("t_static", "t_transf", "error", "neighbours", "min_cluster"):
+        assert key in p
+    assert p["derived"]["t_transf"] and "percentile" in p["derived"]["t_transf"]
+    kinds = set()
+    for c in doc["clusters"]:
+        for key in ("id", "kind", "first_frame", "parent", "size"):
+            assert key in c
+        kinds.add(c["kind"])
+        for m in c["motions"]:
+            assert np.array(m["rotation"]).shape == (3, 3)
+            if m["kind"] == "stretched":
+                assert "stretch" in m
+    assert {"static", "stretched", "rigid"} <= kinds
+    assert set(doc["final_clusters"]) <= {c["id"] for c in doc["clusters"]}
+
+
+def test_labels_and_frames_agree(demo_out):
+    out, _ = demo_out
+    labels = np.load(out / "labels.npz")
+    assert sorted(labels.files) == [f"frame_{k:04d}" for k in range(10)]
+    for k in (0, 9):
+        ply = out / "frames" / f"frame_{k:04d}.ply"
+        assert "property int cluster" in ply_header(ply)
+        rec = read_ply_cluster(ply)
+        assert np.array_equal(rec["cluster"], labels[f"frame_{k:04d}"])
+        # one colour per cluster
+        for cid in np.unique(rec["cluster"]):
+            assert len(np.unique(rec["rgb"][rec["cluster"] == cid], axis=0)) == 1
+
+
+def test_preview_is_a_png(demo_out):
+    out, _ = demo_out
+    w, h = decode_png_size((out / "preview.png").read_bytes())
+    assert w > 2 * h > 0
+
+
+def test_api_save_and_reload(tmp_path, obj_sequence):
+    result = meshseq.segment(str(obj_sequence))
+    result.save(tmp_path / "o")
+    labels = np.load(tmp_path / "o" / "labels.npz")
+    assert np.array_equal(labels["frame_0000"], result.labels[0])
+    assert len(result.frames) == 6
+
+
+def test_cpp_executable_agrees_with_python(tmp_path, obj_sequence):
+    proc = subprocess.run(["meshseq-segment", str(obj_sequence), "-o", str(tmp_path / "c"), "--quiet"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    cpp = json.loads((tmp_path / "c" / "segmentation.json").read_text())
+    py = meshseq.segment(str(obj_sequence))
+    assert cpp["final_clusters"] == py.final_clusters
+    assert cpp["parameters"]["t_transf"] == pytest.approx(py.parameters["t_transf"])
+    rec = read_ply_cluster(tmp_path / "c" / "frames" / "frame_0000.ply")
+    assert np.array_equal(rec["cluster"], py.labels[0])

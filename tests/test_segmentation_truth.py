@@ -1,0 +1,91 @@
+"""Segmentation of generated sequences against their ground truth."""
+
+import numpy as np
+import pytest
+
+import meshseq
+from meshseq import synthetic
+
+from conftest import NOISY
+
+
+def majority_cluster(result, seq, part):
+    labels = result.labels[0]
+    ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
+    return result.cluster(int(ids[counts.argmax()]))
+
+
+def test_clean_sequence_matches_truth(clean_sequence):
+    seq = clean_sequence
+    result = meshseq.segment(seq.frames)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        c = majority_cluster(result, seq, part)
+        assert c["kind"] == kind, f"part {part}"
+        assert c["first_frame"] == start, f"part {part}: start frame"
+
+
+def test_noisy_sequences_agree_with_truth():
+    """Noise of 0.1 % of the diagonal, four draws: each ARI >= 0.85, their mean >= 0.90."""
+    scores = []
+    for seed in range(4):
+        seq = synthetic.articulated_tube(frames=12, vertices=4000, seed=seed, **NOISY)
+        result = meshseq.segment(seq.frames)
+        scores.append(meshseq.adjusted_rand_index(result.labels[0], seq.parts))
+    assert min(scores) >= 0.85, scores
+    assert np.mean(scores) >= 0.90, scores
+
+
+@pytest.mark.parametrize("noisy", [False, True])
+def test_kinds_never_confused(noisy):
+    """A translating or rotating part is never stretched; the stretched part is; the still part is static."""
+    seq = synthetic.articulated_tube(frames=12, parts=5, vertices=5000, seed=3, **(NOISY if noisy else {}))
+    result = meshseq.segment(seq.frames)
+    labels = result.labels[0]
+    for part, kind in enumerate(seq.kinds):
+        ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
+        kinds = {result.cluster(int(i))["kind"] for i in ids}
+        if kind == "rigid":
+            assert "stretched" not in kinds, f"part {part} (rigid) labelled stretched"
+        main = result.cluster(int(ids[counts.argmax()]))["kind"]
+        assert main == kind, f"part {part}: {main} instead of {kind}"
+
+
+def test_start_frames_follow_the_generator():
+    seq = synthetic.articulated_tube(frames=14, parts=5, vertices=5000, stretch_start=3, rotate_start=5,
+                                     bend_start=7)
+    assert seq.starts == [0, 3, 3, 7, 9]
+    result = meshseq.segment(seq.frames)
+    for part, start in enumerate(seq.starts):
+        assert majority_cluster(result, seq, part)["first_frame"] == start, f"part {part}"
+
+
+def test_rigid_motion_is_reported(clean_sequence):
+    """The recorded per-step rotation of the bending part is the generator's 9 degrees."""
+    seq = clean_sequence
+    result = meshseq.segment(seq.frames)
+    c = majority_cluster(result, seq, 3)
+    step = next(m for m in c["motions"] if m["frame"] == 8)
+    R = np.array(step["rotation"])
+    angle = np.degrees(np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1)))
+    # part 3 turns 9 degrees a frame about y on top of part 2's 9 degrees about z
+    assert 9.0 < angle < 18.0
+    assert np.allclose(R @ R.T, np.eye(3), atol=1e-9)
+
+
+def test_labels_are_connected_clusters(clean_sequence):
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    seq = clean_sequence
+    result = meshseq.segment(seq.frames)
+    V, F = seq.frames[0]
+    labels = result.labels[0]
+    for cid in np.unique(labels):
+        sel = np.nonzero(labels == cid)[0]
+        keep = np.isin(F, sel).all(axis=1)
+        idx = {v: k for k, v in enumerate(sel)}
+        f = np.vectorize(idx.get)(F[keep]) if keep.any() else np.zeros((0, 3), int)
+        A = sp.coo_matrix((np.ones(3 * len(f)), (f.ravel(), np.roll(f, 1, axis=1).ravel())),
+                          shape=(len(sel), len(sel)))
+        assert connected_components(A, directed=False)[0] == 1, f"cluster {cid} is not connected"
