@@ -1,0 +1,65 @@
+"""Helpers shared by the benchmarks: timing, peak memory, data location, reconstruction."""
+
+from __future__ import annotations
+
+import os
+import resource
+import time
+from contextlib import contextmanager
+
+import numpy as np
+
+SHARED = os.environ.get("MESHSEQ_SHARED_DATA",
+                        os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
+
+
+def data_dir(name: str) -> str | None:
+    d = os.path.join(SHARED, name)
+    return d if os.path.isdir(d) else None
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far (MB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+@contextmanager
+def timed(store: dict, key: str):
+    t = time.perf_counter()
+    yield
+    store[key] = time.perf_counter() - t
+
+
+def horn(X: np.ndarray, Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Best rigid Y ~ X R^T + t (Kabsch/Horn by SVD), for re-posing in numpy."""
+    mx, my = X.mean(0), Y.mean(0)
+    U, _, Vt = np.linalg.svd((Y - my).T @ (X - mx))
+    d = np.sign(np.linalg.det(U @ Vt))
+    R = U @ np.diag([1.0, 1.0, d]) @ Vt
+    return R, my - R @ mx
+
+
+def reposing_errors(frames: list[np.ndarray], labels: np.ndarray, diag: float) -> dict:
+    """Reconstruction RMSE (fraction of the diagonal) of frame 0 re-posed by the final clusters.
+
+    direct:      one rigid transform per cluster and frame, fitted from frame 0 to frame f
+                 (what Dem Bones with one bone per vertex computes);
+    accumulated: the per-step rigid fits of each cluster composed from frame 0 on.
+    """
+    V0 = frames[0]
+    ids = np.unique(labels)
+    sse_d = sse_a = 0.0
+    count = 0
+    Z = V0.copy()
+    for f in range(1, len(frames)):
+        rec_d = np.empty_like(V0)
+        for c in ids:
+            sel = labels == c
+            R, t = horn(V0[sel], frames[f][sel])
+            rec_d[sel] = V0[sel] @ R.T + t
+            R, t = horn(frames[f - 1][sel], frames[f][sel])
+            Z[sel] = Z[sel] @ R.T + t
+        sse_d += float(((rec_d - frames[f]) ** 2).sum())
+        sse_a += float(((Z - frames[f]) ** 2).sum())
+        count += len(V0)
+    return {"direct": np.sqrt(sse_d / count) / diag, "accumulated": np.sqrt(sse_a / count) / diag}
