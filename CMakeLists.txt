@@ -21,6 +21,10 @@ add_library(meshseq_core STATIC
   cpp/meshseq/output/output_dir.cpp
   cpp/meshseq/output/palette.cpp
   cpp/meshseq/report/json_report.cpp
+  cpp/meshseq/matching/projection.cpp
+  cpp/meshseq/matching/decimate.cpp
+  cpp/meshseq/remapping/remap.cpp
+  cpp/meshseq/io/npy.cpp
   cpp/meshseq/fit/horn.cpp
   cpp/meshseq/fit/stretch_fit.cpp
   cpp/meshseq/fit/residuals.cpp

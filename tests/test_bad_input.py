@@ -54,9 +54,11 @@ def bad_cases(tmp_path, clean_sequence):
     return cases
 
 
-@pytest.mark.parametrize("case", ["missing", "broken", "empty", "nan", "range", "fewer"])
-@pytest.mark.parametrize("runner", [run, run_cpp])
+@pytest.mark.parametrize("case,runner", [(case, runner) for case in ("missing", "broken", "empty", "nan", "range")
+                                         for runner in (run, run_cpp)] + [("fewer", run_cpp)])
 def test_bad_frame_is_refused(tmp_path, clean_sequence, good, case, runner):
+    """'fewer' (a frame with another vertex count) is an unconstrained sequence for Python; the
+    C++ executable needs a saved matching for it and says so."""
     bad = bad_cases(tmp_path, clean_sequence)[case]
     out = str(tmp_path / "out")
     proc = runner(good[0], bad, "-o", out, "--quiet")

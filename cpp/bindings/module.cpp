@@ -7,6 +7,9 @@
 #include "meshseq/fit/horn.h"
 #include "meshseq/fit/stretch_fit.h"
 #include "meshseq/io/mesh_io.h"
+#include "meshseq/matching/decimate.h"
+#include "meshseq/matching/projection.h"
+#include "meshseq/remapping/remap.h"
 #include "meshseq/io/sequence_input.h"
 #include "meshseq/output/output_dir.h"
 #include "meshseq/output/palette.h"
@@ -188,6 +191,64 @@ PYBIND11_MODULE(_core, mod) {
   mod.def(
       "fit_stretch", [](const F64& X, const F64& Y) { return motion_dict(fit_stretch(sums_of_arrays(X, Y))); },
       py::arg("X"), py::arg("Y"), "Best uniaxial stretch Y ~ R (I + (s-1) a a^T)(X - c) + ...: dict.");
+
+  mod.def(
+      "project",
+      [](const F64& V, const I32& F, const F64& Q, const std::string& mode) {
+        const TriangleMesh m = to_mesh(V, F);
+        const auto q = to_points(Q, "points");
+        std::vector<Eigen::Vector3d> p;
+        {
+          py::gil_scoped_release nogil;
+          if (mode == "closest") p = project_closest(m, q);
+          else if (mode == "tangent") p = project_tangent(m, q);
+          else throw std::invalid_argument("projection must be 'closest' or 'tangent'");
+        }
+        return from_points(p);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("points"), py::arg("mode") = "closest",
+      "Project points onto the mesh: 'closest' point on its triangles (AABB tree) or onto the "
+      "'tangent' plane of the nearest vertex (the paper's 3.2).");
+
+  mod.def(
+      "decimate",
+      [](const F64& V, const I32& F, std::size_t target, std::uint64_t seed) {
+        const TriangleMesh m = to_mesh(V, F);
+        Decimated d;
+        {
+          py::gil_scoped_release nogil;
+          d = decimate(m, target, seed);
+        }
+        py::array_t<int> Fo({static_cast<py::ssize_t>(d.mesh.F.size()), static_cast<py::ssize_t>(3)});
+        auto w = Fo.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < d.mesh.F.size(); ++k)
+          for (int j = 0; j < 3; ++j) w(k, j) = d.mesh.F[k][j];
+        return py::make_tuple(from_points(d.mesh.V), Fo, py::array_t<int>(d.original.size(), d.original.data()));
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("target"), py::arg("seed") = 0,
+      "Edge-collapse decimation to about `target` vertices keeping original vertices: (V, F, original index).");
+
+  mod.def(
+      "remap_labels",
+      [](const F64& V, const I32& F, const I32& tracked, const I32& labels0) {
+        const TriangleMesh m = to_mesh(V, F);
+        std::vector<int> t(tracked.data(), tracked.data() + tracked.size());
+        std::vector<int> l(labels0.data(), labels0.data() + labels0.size());
+        RemapStats st;
+        std::vector<int> out;
+        {
+          py::gil_scoped_release nogil;
+          out = remap_labels(m, t, l, &st);
+        }
+        py::dict s;
+        s["matched"] = st.matched;
+        s["voted"] = st.voted;
+        s["nearest"] = st.nearest;
+        return py::make_tuple(py::array_t<int>(out.size(), out.data()), s);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("tracked"), py::arg("labels0"),
+      "Labels of a frame's vertices from the frame-0 labels and the tracking (paper 4.6): "
+      "(labels, {matched, voted, nearest}).");
 
   py::class_<Params>(mod, "Params")
       .def(py::init<>())

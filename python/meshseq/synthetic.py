@@ -37,12 +37,20 @@ class SyntheticSequence:
     starts: list[int]
 
 
-def tube_mesh(length: float, radius: float, n_along: int, n_around: int) -> tuple[np.ndarray, np.ndarray]:
-    """A closed tube along x from 0 to length: rings of n_around vertices, two cap centres."""
+def tube_mesh(length: float, radius: float, n_along: int, n_around: int,
+              relief: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """A closed tube along x from 0 to length: rings of n_around vertices, two cap centres.
+
+    relief > 0 gives the surface features, so that it is not self-similar along or around
+    its axis (a circular tube is, and no point-set registration can then tell a slide from
+    no motion): a three-lobed cross-section twisting along x, and bumps along it, both of
+    amplitude relief x radius.
+    """
     x = np.linspace(0.0, length, n_along + 1)
     t = np.linspace(0.0, 2 * np.pi, n_around, endpoint=False)
     X, T = np.meshgrid(x, t, indexing="ij")
-    V = np.stack([X.ravel(), radius * np.cos(T).ravel(), radius * np.sin(T).ravel()], axis=1)
+    R = radius * (1.0 + relief * np.cos(3 * T + 1.7 * X) + relief * np.sin(5.3 * X + 0.5 * np.cos(2 * X)))
+    V = np.stack([X.ravel(), (R * np.cos(T)).ravel(), (R * np.sin(T)).ravel()], axis=1)
     idx = np.arange(len(V)).reshape(n_along + 1, n_around)
     a, b = idx[:-1], np.roll(idx[:-1], -1, axis=1)
     c, d = idx[1:], np.roll(idx[1:], -1, axis=1)
@@ -75,12 +83,12 @@ def _about(R: np.ndarray, p: np.ndarray) -> np.ndarray:
 def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noise: float = 0.0,
                      stretch_start: int = 2, rotate_start: int = 4, bend_start: int = 6,
                      stretch_rate: float = 0.08, angle_step: float = np.radians(9.0),
-                     seed: int = 0) -> SyntheticSequence:
+                     relief: float = 0.2, seed: int = 0) -> SyntheticSequence:
     """A dynamic mesh of `frames` frames and about `vertices` vertices; see the module doc.
 
     parts >= 3. Part k >= 3 bends from bend_start + 2 (k - 3). stretch_rate is the growth of
     part 1's length per frame (as a fraction of its rest length); angle_step the rotation per
-    frame of each rotating joint.
+    frame of each rotating joint; relief the amplitude of the surface features (see tube_mesh).
     """
     if parts < 3:
         raise ValueError("parts must be >= 3")
@@ -88,7 +96,7 @@ def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noi
     length = parts * seg_len
     n_around = max(8, int(round(np.sqrt(vertices * 2 * np.pi * radius / length))))
     n_along = max(parts * 4, int(round(vertices / n_around)) - 1)
-    V0, F = tube_mesh(length, radius, n_along, n_around)
+    V0, F = tube_mesh(length, radius, n_along, n_around, relief)
     part = np.minimum((V0[:, 0] / seg_len).astype(int), parts - 1)
     # Vertices on a boundary ring belong to the part before it.
     on_edge = np.isclose(V0[:, 0] / seg_len, np.round(V0[:, 0] / seg_len)) & (V0[:, 0] > 0)
@@ -135,3 +143,43 @@ def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noi
         starts.append(moved[0] if moved else 0)
     kinds = ["static", "stretched"] + ["rigid"] * (parts - 2)
     return SyntheticSequence(frames=out, parts=part.astype(np.int32), kinds=kinds, starts=starts)
+
+
+@dataclass
+class UnconstrainedSequence:
+    """frames: list of (V, F), each meshed on its own; parts: per frame, the part of each of its
+    vertices; original: per frame, the vertex of the full-resolution dynamic sequence each
+    vertex is (its true position in every other frame); kinds, starts as SyntheticSequence;
+    dynamic: the full-resolution sequence it was cut from."""
+
+    frames: list[tuple[np.ndarray, np.ndarray]]
+    parts: list[np.ndarray]
+    original: list[np.ndarray]
+    kinds: list[str]
+    starts: list[int]
+    dynamic: SyntheticSequence
+
+
+def unconstrained_tube(frames: int = 10, vertices: int = 3000, spread: float = 0.25, seed: int = 0,
+                       **kwargs) -> UnconstrainedSequence:
+    """articulated_tube at twice the resolution, every frame decimated on its own.
+
+    Frame k keeps about vertices x (1 +- spread/2) vertices, alternating above and below, so
+    consecutive frames differ by about `spread` (default 25 %) and their connectivities differ.
+    Decimation keeps original vertices (CGAL edge collapse), so the truth stays known.
+    Other keyword arguments go to articulated_tube (noise applies to the full sequence).
+    """
+    from . import _core
+
+    dyn = articulated_tube(frames=frames, vertices=2 * vertices, seed=seed, **kwargs)
+    rng = np.random.default_rng(seed + 1)
+    out, parts, original = [], [], []
+    for k, (V, F) in enumerate(dyn.frames):
+        side = 1 if k % 2 == 0 else -1
+        target = int(vertices * (1 + side * spread / 2) * rng.uniform(0.97, 1.03))
+        Vd, Fd, orig = _core.decimate(V, F, target, int(rng.integers(2**31)))
+        out.append((Vd, Fd))
+        parts.append(dyn.parts[orig])
+        original.append(orig)
+    return UnconstrainedSequence(frames=out, parts=parts, original=original, kinds=dyn.kinds, starts=dyn.starts,
+                                 dynamic=dyn)

@@ -65,6 +65,10 @@ class FrameSource:
     def name(self, k: int) -> str:
         return self.paths[k] if self.paths is not None else f"frame {k}"
 
+    def spec(self, k: int):
+        """What a worker process needs to read frame k: its path, or its arrays."""
+        return self.paths[k] if self.paths is not None else self._arrays[k]
+
     def mesh(self, k: int) -> MeshArrays:
         if self.paths is not None:
             return read_mesh(self.paths[k])

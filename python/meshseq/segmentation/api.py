@@ -73,24 +73,78 @@ def _resolve(value: Optional[float], derived: float, unit: float) -> tuple[float
     return float(value) * unit, False
 
 
+MATCHING_MODES = ("auto", "identity", "cpd")
+
+
+def is_dynamic(src: FrameSource) -> bool:
+    """Whether every frame has frame 0's vertex count and triangles (one pass over the frames)."""
+    V0, F0 = src.mesh(0)
+    for k in range(1, len(src)):
+        V, F = src.mesh(k)
+        if len(V) != len(V0) or F.shape != F0.shape or not np.array_equal(F, F0):
+            return False
+    return True
+
+
+def _dynamic_steps(src: FrameSource, label: str, progress: bool):
+    """(X, D) of each step of a dynamic mesh, reading one frame at a time."""
+    V0, _ = src.mesh(0)
+    bar = Progress(label, len(src) - 1, progress)
+    prev = V0
+    for k in range(1, len(src)):
+        V, _ = src.mesh(k)
+        if len(V) != len(V0):
+            raise _core.MeshError(f"{src.name(k)}: has {len(V)} vertices, frame 0 has {len(V0)} "
+                                  "(use matching='cpd' for a sequence whose vertex count changes)")
+        yield prev, V - prev
+        prev = V
+        bar.step()
+    bar.close()
+
+
+def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
+    from ..tracking import track_steps
+
+    bar = Progress(label, len(store), progress)
+    for X, D, _ in track_steps(src, store):
+        if X is None:
+            break
+        yield X, D
+        bar.step()
+    bar.close()
+
+
 def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: Optional[float] = None,
-            absolute: bool = False, error: str = "difference", neighbours: int = 3,
-            min_cluster: float = 0.03, progress: bool = False) -> Segmentation:
-    """Segment a dynamic mesh sequence into static, stretched and rigid clusters.
+            absolute: bool = False, error: Optional[str] = None, neighbours: int = 3,
+            min_cluster: float = 0.03, matching: str = "auto", match_options=None,
+            progress: bool = False) -> Segmentation:
+    """Segment a mesh sequence into static, stretched and rigid clusters.
 
     frames       mesh paths in frame order, a directory, a glob, or a list of (V, F) arrays
-                 (V (n,3) float, F (m,3) int); every frame must have frame 0's vertex count.
+                 (V (n,3) float, F (m,3) int).
     t_static     static threshold, a fraction of frame 0's bounding-box diagonal (input
                  units with absolute=True); None derives it from the data.
     t_transf     rigid / stretch tolerance, same units; None derives it from the data.
-    error        E_T: "average", "max" or "difference" (paper 4.3).
+    error        E_T: "average", "max" or "difference" (paper 4.3); None: "difference" for a
+                 dynamic mesh, "average" for a registered sequence (the paper's advice, 5.2).
     neighbours   n of the extended cluster (paper: 3).
     min_cluster  clusters below this fraction of the vertices are merged (paper: 0.03).
-    progress     show a progress bar on a terminal.
-    Returns a Segmentation. Raises MeshError (one line naming the file) on bad input and
-    ValueError on bad parameters.
+    matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
+                 otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
+    match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
+    progress     show progress bars on a terminal.
+    Returns a Segmentation whose labels hold one label per vertex of each frame's own mesh.
+    Raises MeshError (one line naming the file) on bad input, ValueError on bad parameters.
     """
-    if error not in ERROR_TYPES:
+    import os
+    import tempfile
+
+    from ..matching.pair import MatchOptions
+    from ..matching.sequence import match_sequence
+    from ..matching.store import MatchDir
+    from ..tracking import tracks
+
+    if error is not None and error not in ERROR_TYPES:
         raise ValueError(f"error must be one of {', '.join(ERROR_TYPES)}, not {error!r}")
     if neighbours < 0:
         raise ValueError("neighbours must be >= 0")
@@ -101,7 +155,13 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             raise ValueError(f"{name} must be a non-negative number")
     if t_transf is not None and t_transf <= 0:
         raise ValueError("t_transf must be > 0")
+    saved = matching not in MATCHING_MODES
+    if saved and not os.path.isdir(matching):
+        raise _core.MeshError(f"{matching}: matching must be auto, identity, cpd or a saved matching folder")
 
+    store = MatchDir.open(matching) if saved else None
+    if store is not None and not frames:
+        frames = store.doc["inputs"]
     src = FrameSource(frames)
     if len(src) < 2:
         raise _core.MeshError(f"{src.name(0)}: a sequence needs at least 2 frames, got 1")
@@ -109,39 +169,65 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
     unit = 1.0 if absolute else diag
 
-    def steps(label: str):
-        """(X, D) of each step, reading one frame at a time."""
-        bar = Progress(label, len(src) - 1, progress)
-        prev = V0
-        for k in range(1, len(src)):
-            V, _ = src.mesh(k)
-            if len(V) != len(V0):
-                raise _core.MeshError(
-                    f"{src.name(k)}: has {len(V)} vertices, frame 0 has {len(V0)} "
-                    "(sequences whose vertex count changes are not supported yet)")
-            yield prev, V - prev
-            prev = V
-            bar.step()
-        bar.close()
+    mode = "saved" if saved else matching
+    if mode == "auto":
+        mode = "identity" if is_dynamic(src) else "cpd"
+    tmp = None
+    if mode == "cpd":
+        tmp = tempfile.TemporaryDirectory(prefix="meshseq-match-")
+        store = match_sequence(src, match_options or MatchOptions(), tmp.name, progress=progress)
+    if store is not None and store.doc["frames"] != len(src):
+        raise _core.MeshError(f"{store.path}: matches {store.doc['frames']} frames, the input has {len(src)}")
+    error_derived = error is None
+    if error is None:
+        error = "difference" if mode == "identity" else "average"
 
-    thresholds: dict[str, Any] = {}
-    if t_static is None or t_transf is None:
-        est = _core.ThresholdEstimator(V0, F0)
-        for X, D in steps("thresholds"):
-            est.add_step(X, D)
-        thresholds = est.estimate()
-    ts, ts_derived = _resolve(t_static, thresholds.get("t_static", 0.0), unit)
-    tt, tt_derived = _resolve(t_transf, thresholds.get("t_transf", 0.0), unit)
+    def steps(label):
+        return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
 
-    params = _core.Params()
-    params.t_static, params.t_transf = ts, tt
-    params.error, params.neighbours, params.min_cluster = error, int(neighbours), float(min_cluster)
-    seg = _core.Segmenter(V0, F0, params)
-    counts = [len(V0)]
-    for X, D in steps("segmenting"):
-        seg.add_step(X, D)
-        counts.append(len(X))
-    labels0 = seg.labels().astype(np.int32)
-    doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
-                                             thresholds))
-    return Segmentation(labels=[labels0] * len(src), document=doc, frames=src)
+    try:
+        thresholds: dict[str, Any] = {}
+        if t_static is None or t_transf is None:
+            est = _core.ThresholdEstimator(V0, F0)
+            for X, D in steps("thresholds"):
+                est.add_step(X, D)
+            thresholds = est.estimate()
+        ts, ts_derived = _resolve(t_static, thresholds.get("t_static", 0.0), unit)
+        tt, tt_derived = _resolve(t_transf, thresholds.get("t_transf", 0.0), unit)
+
+        params = _core.Params()
+        params.t_static, params.t_transf = ts, tt
+        params.error, params.neighbours, params.min_cluster = error, int(neighbours), float(min_cluster)
+        seg = _core.Segmenter(V0, F0, params)
+        for X, D in steps("segmenting"):
+            seg.add_step(X, D)
+        labels0 = seg.labels().astype(np.int32)
+
+        extra: dict[str, Any] = {"matching": {"mode": mode}}
+        if store is None:
+            labels = [labels0] * len(src)
+            counts = [len(V0)] * len(src)
+        else:
+            labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
+            bar = Progress("remapping", len(src), progress)
+            for k, track in enumerate(tracks(store, len(V0))):
+                Vk, Fk = (V0, F0) if k == 0 else src.mesh(k)
+                lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
+                labels.append(lab.astype(np.int32))
+                for key in remap:
+                    remap[key] += stats[key]
+                bar.step()
+            bar.close()
+            counts = [len(lab) for lab in labels]
+            extra["matching"].update({
+                "options": store.doc["options"], "pairs": store.doc["pairs"], "warnings": store.warnings,
+                "remapping": remap, "saved": store.path if saved else None})
+        doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
+                                                 thresholds, json.dumps(extra)))
+        doc["parameters"]["derived"]["error"] = (f"{error}: the paper's advice for a "
+                                                 f"{'dynamic mesh' if mode == 'identity' else 'registered sequence'}"
+                                                 if error_derived else None)
+        return Segmentation(labels=labels, document=doc, frames=src)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()

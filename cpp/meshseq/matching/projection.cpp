@@ -1,0 +1,85 @@
+#include "meshseq/matching/projection.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Kd_tree.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
+#include <CGAL/property_map.h>
+
+#include <boost/iterator/counting_iterator.hpp>
+
+namespace meshseq {
+
+namespace {
+using Triangle = Kernel::Triangle_3;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<Triangle>::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+Point3 pt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d eig(const Point3& p) { return {p.x(), p.y(), p.z()}; }
+
+// k-d tree over vertex indices, positions looked up in a vector.
+struct PointOf {
+  using key_type = std::size_t;
+  using value_type = Point3;
+  using reference = const Point3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<Point3>* pts;
+  friend reference get(const PointOf& m, key_type k) { return (*m.pts)[k]; }
+};
+using Traits = CGAL::Search_traits_adapter<std::size_t, PointOf, CGAL::Search_traits_3<Kernel>>;
+using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
+using KdTree = Search::Tree;
+}  // namespace
+
+std::vector<int> nearest_vertices(const std::vector<Eigen::Vector3d>& V, const std::vector<Eigen::Vector3d>& Q) {
+  std::vector<Point3> pts;
+  pts.reserve(V.size());
+  for (const auto& v : V) pts.push_back(pt(v));
+  PointOf pmap{&pts};
+  KdTree tree(boost::counting_iterator<std::size_t>(0), boost::counting_iterator<std::size_t>(pts.size()),
+              KdTree::Splitter(), Traits(pmap));
+  std::vector<int> out(Q.size(), -1);
+  for (std::size_t k = 0; k < Q.size(); ++k) {
+    Search s(tree, pt(Q[k]), 1, 0, true, Search::Distance(pmap));
+    if (s.begin() != s.end()) out[k] = static_cast<int>(s.begin()->first);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
+  std::vector<Triangle> tris;
+  tris.reserve(mesh.F.size());
+  for (const auto& f : mesh.F) tris.emplace_back(pt(mesh.V[f[0]]), pt(mesh.V[f[1]]), pt(mesh.V[f[2]]));
+  Tree tree(tris.begin(), tris.end());
+  tree.accelerate_distance_queries();
+  std::vector<Eigen::Vector3d> out(Q.size());
+  for (std::size_t k = 0; k < Q.size(); ++k) out[k] = eig(tree.closest_point(pt(Q[k])));
+  return out;
+}
+
+std::vector<Eigen::Vector3d> project_tangent(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
+  std::vector<Eigen::Vector3d> normal(mesh.V.size(), Eigen::Vector3d::Zero());
+  for (const auto& f : mesh.F) {
+    const Eigen::Vector3d n = (mesh.V[f[1]] - mesh.V[f[0]]).cross(mesh.V[f[2]] - mesh.V[f[0]]);  // 2 x area
+    for (int i : f) normal[i] += n;
+  }
+  const std::vector<int> near = nearest_vertices(mesh.V, Q);
+  std::vector<Eigen::Vector3d> out(Q.size());
+  for (std::size_t k = 0; k < Q.size(); ++k) {
+    const Eigen::Vector3d& b = mesh.V[near[k]];
+    const double len = normal[near[k]].norm();
+    if (!(len > 0.0)) {
+      out[k] = b;
+      continue;
+    }
+    const Eigen::Vector3d n = normal[near[k]] / len;
+    out[k] = Q[k] - n * n.dot(Q[k] - b);
+  }
+  return out;
+}
+
+}  // namespace meshseq

@@ -1,0 +1,96 @@
+#include "meshseq/remapping/remap.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "meshseq/matching/projection.h"
+#include "meshseq/segmentation/adjacency.h"
+
+namespace meshseq {
+
+namespace {
+// The most frequent label of a multiset; ties go to the smallest label.
+int majority(std::map<int, int>& counts) {
+  int best = -1, best_n = 0;
+  for (const auto& [label, n] : counts)
+    if (n > best_n) {
+      best = label;
+      best_n = n;
+    }
+  return best;
+}
+}  // namespace
+
+std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>& tracked,
+                              const std::vector<int>& labels0, RemapStats* stats) {
+  if (tracked.size() != labels0.size()) throw std::invalid_argument("remap: tracked and labels differ in length");
+  const std::size_t n = frame.V.size();
+  RemapStats st;
+  std::vector<std::map<int, int>> votes(n);
+  for (std::size_t a = 0; a < tracked.size(); ++a) {
+    const int b = tracked[a];
+    if (b < 0) continue;
+    if (static_cast<std::size_t>(b) >= n) throw std::invalid_argument("remap: tracked vertex out of range");
+    ++votes[b][labels0[a]];
+  }
+  std::vector<int> label(n, -1);
+  for (std::size_t b = 0; b < n; ++b)
+    if (!votes[b].empty()) {
+      label[b] = majority(votes[b]);
+      ++st.matched;
+    }
+  // Region growing on frame i's own mesh, one wave at a time so that the order of the
+  // vertices does not bias the vote.
+  const Adjacency adj(n, frame.F);
+  std::vector<int> wave;
+  for (std::size_t b = 0; b < n; ++b)
+    if (label[b] < 0)
+      for (int u : adj.neighbours(static_cast<int>(b)))
+        if (label[u] >= 0) {
+          wave.push_back(static_cast<int>(b));
+          break;
+        }
+  std::vector<char> queued(n, 0);
+  while (!wave.empty()) {
+    std::vector<std::pair<int, int>> decided;
+    for (int b : wave) {
+      std::map<int, int> counts;
+      for (int u : adj.neighbours(b))
+        if (label[u] >= 0) ++counts[label[u]];
+      if (!counts.empty()) decided.emplace_back(b, majority(counts));
+    }
+    std::vector<int> next;
+    for (const auto& [b, l] : decided) label[b] = l;
+    st.voted += decided.size();
+    for (const auto& [b, l] : decided)
+      for (int u : adj.neighbours(b))
+        if (label[u] < 0 && !queued[u]) {
+          queued[u] = 1;
+          next.push_back(u);
+        }
+    for (int u : next) queued[u] = 0;
+    wave.swap(next);
+  }
+  // Components with no labelled vertex: the nearest labelled vertex.
+  std::vector<Eigen::Vector3d> labelled_pts, orphans;
+  std::vector<int> labelled_ids, orphan_ids;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (label[b] >= 0) {
+      labelled_pts.push_back(frame.V[b]);
+      labelled_ids.push_back(label[b]);
+    } else {
+      orphans.push_back(frame.V[b]);
+      orphan_ids.push_back(static_cast<int>(b));
+    }
+  }
+  if (!orphans.empty() && !labelled_pts.empty()) {
+    const std::vector<int> near = nearest_vertices(labelled_pts, orphans);
+    for (std::size_t k = 0; k < orphans.size(); ++k) label[orphan_ids[k]] = labelled_ids[near[k]];
+    st.nearest = orphans.size();
+  }
+  if (stats) *stats = st;
+  return label;
+}
+
+}  // namespace meshseq

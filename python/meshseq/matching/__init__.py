@@ -1,0 +1,1 @@
+"""Matching of frame pairs (paper Section 3): registration, projection, mapping, displacement."""

@@ -1,0 +1,177 @@
+"""Non-rigid Coherent Point Drift (Myronenko & Song, PAMI 2010), fast and without M x N matrices.
+
+deformable_cpd(Y, X, ...) moves the points Y (M, 3) onto X (N, 3) by a smooth displacement
+field v(z) = sum_j G(z, c_j) a_j, G(z, c) = exp(-|z - c|^2 / (2 beta^2)), and returns Y + v(Y).
+
+Speed, following the method notes:
+- the field lives on k inducing points c_j taken from Y, through the Nyström features of
+  the kernel, so the M-step solves an r x r system (r <= k significant eigenpairs) instead
+  of an M x M one;
+- a coarse stage registers random subsamples of both sets with a dense E-step (the large
+  sigma of the first iterations couples every pair), then the field, evaluated at every
+  point of Y, is refined on the full sets with the E-step truncated to the K nearest points
+  of X (a k-d tree), valid once sigma is small.
+Coordinates are normalised as in CPD (each set to zero mean and unit RMS radius); beta,
+lam (lambda), w (outlier weight), tol and max_iter take CPD's meaning and defaults there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve
+from scipy.spatial import cKDTree
+
+
+@dataclass
+class CPDResult:
+    """registered: Y moved onto X (M, 3), in X's units; sigma2: final variance (normalised
+    units); iterations: coarse + fine; converged: whether tol was reached before max_iter."""
+
+    registered: np.ndarray
+    sigma2: float
+    iterations: int
+    converged: bool
+
+
+def _normalise(P: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    mean = P.mean(axis=0)
+    scale = float(np.sqrt(((P - mean) ** 2).sum(axis=1).mean())) or 1.0
+    return (P - mean) / scale, mean, scale
+
+
+def _kernel(A: np.ndarray, B: np.ndarray, beta: float) -> np.ndarray:
+    d2 = (A * A).sum(1)[:, None] + (B * B).sum(1)[None, :] - 2.0 * A @ B.T
+    return np.exp(-np.maximum(d2, 0.0) / (2.0 * beta * beta))
+
+
+def _sigma2(X: np.ndarray, T: np.ndarray, Pt1: np.ndarray, P1: np.ndarray, PX: np.ndarray, Np: float) -> float:
+    s = (Pt1 * (X * X).sum(1)).sum() - 2.0 * (PX * T).sum() + (P1 * (T * T).sum(1)).sum()
+    return max(float(s / (Np * 3)), 1e-12)
+
+
+def _estep_dense(X, T, sigma2, w):
+    """Full E-step on (small) subsamples, in float32 and in place: P is M x N here."""
+    M, N = len(T), len(X)
+    X32, T32 = X.astype(np.float32), T.astype(np.float32)
+    P = T32 @ X32.T
+    P *= 2.0
+    P -= (T32 * T32).sum(1)[:, None]
+    P -= (X32 * X32).sum(1)[None, :]
+    np.minimum(P, 0.0, out=P)
+    P *= np.float32(1.0 / (2.0 * sigma2))
+    np.exp(P, out=P)
+    c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
+    den = P.sum(0, dtype=np.float64) + c
+    P *= (1.0 / den).astype(np.float32)[None, :]
+    return P.sum(1, dtype=np.float64), P.sum(0, dtype=np.float64), (P @ X32).astype(np.float64), -np.log(den).sum()
+
+
+def _estep_knn(tree, X, T, sigma2, w, K):
+    M, N = len(T), len(X)
+    d, idx = tree.query(T, k=K)
+    P = np.exp(-(d * d) / (2.0 * sigma2))
+    c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
+    den = np.bincount(idx.ravel(), weights=P.ravel(), minlength=N) + c
+    P /= den[idx]
+    P1 = P.sum(1)
+    Pt1 = np.bincount(idx.ravel(), weights=P.ravel(), minlength=N)
+    PX = np.einsum("mk,mkd->md", P, X[idx])
+    return P1, Pt1, PX, -np.log(den).sum()
+
+
+class _Field:
+    """v(z) = Phi(z) B: the Gaussian kernel's Nyström features on inducing points C.
+
+    G(z, z') ~ Phi(z) Phi(z')^T with Phi(z) = G(z, C) U S^(-1/2) over the eigenpairs (S, U) of
+    G(C, C) above 1e-10 of the largest: the field's RKHS norm is |B|^2, so the CPD M-step is
+    the r x r solve (Phi^T d(P1) Phi + lam sigma2 I) B = Phi^T (P X - d(P1) Y).
+    """
+
+    def __init__(self, C: np.ndarray, beta: float):
+        S, U = np.linalg.eigh(_kernel(C, C, beta))
+        keep = S > 1e-10 * S.max()
+        self.C, self.beta = C, beta
+        self.proj = U[:, keep] / np.sqrt(S[keep])
+        self.B = np.zeros((int(keep.sum()), 3))
+
+    def features(self, Z: np.ndarray) -> np.ndarray:
+        return _kernel(Z, self.C, self.beta) @ self.proj
+
+    def at(self, Phi: np.ndarray) -> np.ndarray:
+        return Phi @ self.B
+
+    def mstep(self, Y, Phi, P1, PX, sigma2, lam):
+        lhs = Phi.T @ (P1[:, None] * Phi)
+        lhs[np.diag_indices_from(lhs)] += lam * sigma2
+        self.B = cho_solve(cho_factor(lhs), Phi.T @ (PX - P1[:, None] * Y))
+
+    def energy(self, lam):
+        return lam / 2.0 * float((self.B * self.B).sum())
+
+
+def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: float = 2.0, w: float = 0.1,
+                   tol: float = 1e-5, max_iter: int = 150, inducing: int = 300, coarse: int = 1000,
+                   neighbours: int = 12, fine_iter: int = 10, seed: int = 0) -> CPDResult:
+    """Register Y (M, 3, moving) onto X (N, 3, fixed); see the module doc.
+
+    beta, lam, w, tol, max_iter: CPD's parameters (normalised units), max_iter for the coarse
+    stage; inducing: number k of inducing points of the field; coarse: subsample size of each
+    set in the coarse stage; neighbours: K of the truncated E-step; fine_iter: iteration cap of
+    the fine stage. Deterministic for a given seed.
+    """
+    Y = np.asarray(Y, dtype=np.float64)
+    X = np.asarray(X, dtype=np.float64)
+    if Y.ndim != 2 or X.ndim != 2 or Y.shape[1] != 3 or X.shape[1] != 3:
+        raise ValueError("Y and X must be (n, 3) arrays")
+    if not 0 <= w < 1:
+        raise ValueError("w must be in [0, 1)")
+    rng = np.random.default_rng(seed)
+    Yn, _, _ = _normalise(Y)
+    Xn, xmean, xscale = _normalise(X)
+
+    ys = rng.choice(len(Yn), min(coarse, len(Yn)), replace=False)
+    xs = rng.choice(len(Xn), min(coarse, len(Xn)), replace=False)
+    C = Yn[ys[: min(inducing, len(ys))]]
+    field = _Field(C, beta)
+
+    # Coarse stage: subsamples, dense E-step.
+    Ys, Xs = Yn[ys], Xn[xs]
+    Gsc = field.features(Ys)
+    T = Ys.copy()
+    # sigma2 = mean over all pairs of |x - y|^2 / 3, from the sums.
+    sigma2 = float(((Xs * Xs).sum(1).mean() + (Ys * Ys).sum(1).mean() - 2.0 * Xs.mean(0) @ Ys.mean(0)) / 3.0)
+    L_old, converged, it = np.inf, False, 0
+    for it in range(1, max_iter + 1):
+        P1, Pt1, PX, L = _estep_dense(Xs, T, sigma2, w)
+        L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
+        field.mstep(Ys, Gsc, P1, PX, sigma2, lam)
+        T = Ys + field.at(Gsc)
+        sigma2 = _sigma2(Xs, T, Pt1, P1, PX, P1.sum())
+        if np.isfinite(L_old) and abs(L_old - L) <= tol * abs(L):
+            converged = True
+            break
+        L_old = L
+
+    # Fine stage: every point, E-step on the K nearest points of X.
+    Gyc = field.features(Yn)
+    T = Yn + field.at(Gyc)
+    tree = cKDTree(Xn)
+    # The subsample's sigma is larger than the full sets' spacing allows: restart it here.
+    d, _ = tree.query(T, k=1)
+    sigma2 = min(sigma2, max(float((d * d).mean()) / 3.0, 1e-10)) if converged else sigma2
+    K = min(neighbours, len(Xn))
+    L_old, fine_conv = np.inf, False
+    for fit in range(1, fine_iter + 1):
+        P1, Pt1, PX, L = _estep_knn(tree, Xn, T, sigma2, w, K)
+        L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
+        field.mstep(Yn, Gyc, P1, PX, sigma2, lam)
+        T = Yn + field.at(Gyc)
+        sigma2 = _sigma2(Xn, T, Pt1, P1, PX, P1.sum())
+        if np.isfinite(L_old) and abs(L_old - L) <= tol * abs(L):
+            fine_conv = True
+            break
+        L_old = L
+    return CPDResult(registered=T * xscale + xmean, sigma2=sigma2, iterations=it + fit,
+                     converged=converged and fine_conv)

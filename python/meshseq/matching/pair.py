@@ -1,0 +1,92 @@
+"""Matching of one frame pair (paper 3.1-3.3): registration, projection, mapping, displacement.
+
+match_pair(V, Vn, Fn, options) registers the vertices V of frame i onto the vertices Vn of
+frame i+1 (non-rigid CPD), projects the registered points onto frame i+1's surface (Fn),
+maps every vertex of frame i to the vertex of frame i+1 nearest its registered point, and
+returns the displacement D = P - V of every vertex of frame i.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .. import _core
+from .cpd import deformable_cpd
+
+PROJECTIONS = ("closest", "tangent")
+
+
+@dataclass
+class MatchOptions:
+    """beta, lam (CPD's lambda), w, tol, max_iter: CPD's parameters and defaults (normalised
+    units; Myronenko & Song 2010). projection: 'closest' (exact closest point on the next
+    frame's triangles, the default) or 'tangent' (the paper's tangent plane of the nearest
+    vertex). workers: parallel worker processes over pairs (0: one per core)."""
+
+    beta: float = 2.0
+    lam: float = 2.0
+    w: float = 0.1
+    tol: float = 1e-5
+    max_iter: int = 150
+    projection: str = "closest"
+    workers: int = 0
+
+    def __post_init__(self):
+        if self.projection not in PROJECTIONS:
+            raise ValueError(f"projection must be one of {', '.join(PROJECTIONS)}")
+        if not self.beta > 0 or not self.lam > 0:
+            raise ValueError("beta and lambda must be > 0")
+        if not 0 <= self.w < 1:
+            raise ValueError("w must be in [0, 1)")
+        if self.max_iter < 1 or not self.tol > 0:
+            raise ValueError("max_iter must be >= 1 and tol > 0")
+
+    def cpd(self) -> dict:
+        d = asdict(self)
+        return {k: d[k] for k in ("beta", "lam", "w", "tol", "max_iter")}
+
+
+# A registration that covers the next frame leaves each of its vertices within about one
+# edge of a registered point; three edge lengths on average means whole regions were missed.
+COVERAGE_LIMIT = 3.0
+
+
+@dataclass
+class PairMatch:
+    """map: (n_i,) int32, the vertex of frame i+1 of each vertex of frame i; displacement:
+    (n_i, 3) float64, P - V; quality: coverage (mean distance from frame i+1's vertices to the
+    nearest registered point, in median edge lengths), residual (mean distance from the
+    registered points to the surface, same unit), iterations, converged; failed: whether the
+    pair could not be registered (coverage above COVERAGE_LIMIT)."""
+
+    map: np.ndarray
+    displacement: np.ndarray
+    quality: dict
+    failed: bool
+
+
+def median_edge(V: np.ndarray, F: np.ndarray) -> float:
+    e = np.concatenate([V[F[:, 0]] - V[F[:, 1]], V[F[:, 1]] - V[F[:, 2]], V[F[:, 2]] - V[F[:, 0]]])
+    return float(np.median(np.linalg.norm(e, axis=1))) or 1.0
+
+
+def match_pair(V: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions) -> PairMatch:
+    """Match frame i (vertices V) to frame i+1 (Vn, Fn); see the module doc."""
+    reg = deformable_cpd(V, Vn, **options.cpd())
+    R = reg.registered
+    P = _core.project(Vn, Fn, R, options.projection)
+    tree = cKDTree(Vn)
+    _, nearest = tree.query(R)
+    edge = median_edge(Vn, Fn)
+    cover, _ = cKDTree(R).query(Vn)
+    quality = {
+        "coverage": float(cover.mean() / edge),
+        "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),
+        "iterations": int(reg.iterations),
+        "converged": bool(reg.converged),
+    }
+    return PairMatch(map=nearest.astype(np.int32), displacement=P - V, quality=quality,
+                     failed=quality["coverage"] > COVERAGE_LIMIT)

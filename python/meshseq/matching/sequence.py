@@ -1,0 +1,98 @@
+"""Matching every pair of a sequence, in parallel worker processes (paper Section 3).
+
+match_sequence(src, options, out, progress) registers each frame onto the next. Pairs are
+independent: a pool of worker processes takes them, each worker holding only its pair's two
+frames (read from their files when the source has paths); results come back in frame order
+and go straight to the MatchDir on disk, so memory does not grow with the number of frames.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from concurrent.futures import ProcessPoolExecutor
+
+import multiprocessing as mp
+
+from ..io.frames import FrameSource, read_mesh
+from ..progress import Progress
+from .pair import MatchOptions, match_pair
+from .store import MatchDir
+
+
+class RegistrationWarning(UserWarning):
+    """A frame pair could not be registered (see MatchDir.warnings)."""
+
+
+def _load(spec):
+    """A frame given to a worker: its path (read here) or its (V, F) arrays."""
+    return read_mesh(spec) if isinstance(spec, str) else spec
+
+
+def _work(task):
+    i, here, there, options = task
+    V, _ = _load(here)
+    Vn, Fn = _load(there)
+    return i, match_pair(V, Vn, Fn, options), len(Vn)
+
+
+def single_blas_thread() -> None:
+    """Ask every OpenBLAS loaded in this process to use one thread (best effort)."""
+    import ctypes
+
+    try:
+        with open("/proc/self/maps") as f:
+            libs = {line.split()[-1] for line in f if "openblas" in line.lower() and line.rstrip().endswith(".so")
+                    or ("openblas" in line.lower() and ".so" in line)}
+    except OSError:
+        return
+    for path in libs:
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for name in ("scipy_openblas_set_num_threads64_", "openblas_set_num_threads64_", "openblas_set_num_threads"):
+            fn = getattr(lib, name, None)
+            if fn is not None:
+                fn(1)
+                break
+
+
+def _workers(options: MatchOptions, pairs: int) -> int:
+    n = options.workers or os.cpu_count() or 1
+    return max(1, min(n, pairs))
+
+
+def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
+    """Match all pairs of src into the folder out; returns the MatchDir (closed)."""
+    pairs = len(src) - 1
+    store = MatchDir.create(out, src.paths or [], [0] * len(src), options)
+    bar = Progress("matching", pairs, progress)
+    n = _workers(options, pairs)
+    tasks = [(i, src.spec(i), src.spec(i + 1), options) for i in range(pairs)]
+
+    def take(i, m, n_next):
+        store.doc["vertex_counts"][i] = len(m.map)
+        store.doc["vertex_counts"][i + 1] = n_next
+        store.put(i, m)
+        bar.step()
+
+    if n == 1:
+        for result in map(_work, tasks):
+            take(*result)
+    else:
+        # fork where there is one: spawned (and fork-server) workers would re-run the
+        # caller's main script. Each worker then limits its BLAS to one thread, since the
+        # workers already fill the cores.
+        method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+        with ProcessPoolExecutor(n, mp_context=mp.get_context(method), initializer=single_blas_thread) as pool:
+            for result in pool.map(_work, tasks):
+                take(*result)
+    bar.close()
+    store.close()
+    for w in store.warnings:
+        warnings.warn(w, RegistrationWarning, stacklevel=2)
+        if progress:
+            print(f"meshseq: warning: {w}", file=sys.stderr)
+    return store

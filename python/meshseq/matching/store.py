@@ -1,0 +1,94 @@
+"""MatchDir: a saved matching, read by `meshseq segment --matching DIR` and `meshseq-segment`.
+
+A folder of NumPy .npy files (the documented NPY format, readable without Python) and two
+text files; see docs/matching.md:
+
+    matching.json                 frames, vertex counts, options, per-pair quality and warnings
+    frames.txt                    the frame paths, one a line (empty for arrays)
+    pair_0000.map.npy             int32 (n_0,): vertex of frame 1 of every vertex of frame 0
+    pair_0000.displacement.npy    float64 (n_0, 3): displacement of every vertex of frame 0
+    pair_0001.map.npy ...
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict
+
+import numpy as np
+
+from .. import _core
+from .pair import MatchOptions, PairMatch
+
+
+class MatchDir:
+    """Writing: MatchDir.create(path, frame_paths, counts, options), put(i, PairMatch),
+    close(); reading: MatchDir.open(path), map(i), displacement(i), len()."""
+
+    def __init__(self, path: str, doc: dict):
+        self.path, self.doc = path, doc
+
+    # -- writing ------------------------------------------------------------------------
+    @classmethod
+    def create(cls, path: str, frame_paths: list[str], counts: list[int], options: MatchOptions) -> "MatchDir":
+        os.makedirs(path, exist_ok=True)
+        doc = {"format": "meshseq-matching", "version": 1, "frames": len(counts), "vertex_counts": counts,
+               "inputs": [os.path.abspath(p) for p in frame_paths], "options": asdict(options), "pairs": []}
+        return cls(path, doc)
+
+    def put(self, i: int, m: PairMatch) -> None:
+        np.save(os.path.join(self.path, f"pair_{i:04d}.map.npy"), m.map.astype(np.int32))
+        np.save(os.path.join(self.path, f"pair_{i:04d}.displacement.npy"), m.displacement.astype(np.float64))
+        self.doc["pairs"].append({"pair": i, "failed": m.failed, **m.quality})
+
+    def close(self) -> None:
+        self.doc["warnings"] = [f"pair {p['pair']} ({p['pair']} -> {p['pair'] + 1}) could not be registered: "
+                                f"coverage {p['coverage']:.1f} median edge lengths" for p in self.doc["pairs"]
+                                if p["failed"]]
+        with open(os.path.join(self.path, "frames.txt"), "w") as f:
+            f.write("".join(p + "\n" for p in self.doc["inputs"]))
+        with open(os.path.join(self.path, "matching.json"), "w") as f:
+            json.dump(self.doc, f, indent=1)
+
+    # -- reading ------------------------------------------------------------------------
+    @classmethod
+    def open(cls, path: str) -> "MatchDir":
+        meta = os.path.join(path, "matching.json")
+        try:
+            with open(meta) as f:
+                doc = json.load(f)
+        except FileNotFoundError:
+            raise _core.MeshError(f"{path}: not a saved matching (no matching.json)") from None
+        except json.JSONDecodeError as e:
+            raise _core.MeshError(f"{meta}: broken JSON ({e})") from None
+        if doc.get("format") != "meshseq-matching":
+            raise _core.MeshError(f"{meta}: not a meshseq matching")
+        return cls(path, doc)
+
+    def __len__(self) -> int:
+        return self.doc["frames"] - 1
+
+    def _load(self, i: int, what: str, shape_tail: tuple) -> np.ndarray:
+        p = os.path.join(self.path, f"pair_{i:04d}.{what}.npy")
+        try:
+            a = np.load(p, mmap_mode="r")
+        except (OSError, ValueError) as e:
+            raise _core.MeshError(f"{p}: cannot read ({e})") from None
+        n = self.doc["vertex_counts"][i]
+        if a.shape != (n, *shape_tail):
+            raise _core.MeshError(f"{p}: shape {a.shape}, expected {(n, *shape_tail)}")
+        return a
+
+    def map(self, i: int) -> np.ndarray:
+        m = np.asarray(self._load(i, "map", ()), dtype=np.int64)
+        if len(m) and (m.min() < 0 or m.max() >= self.doc["vertex_counts"][i + 1]):
+            raise _core.MeshError(f"{self.path}: pair {i} maps outside frame {i + 1}")
+        return m
+
+    def displacement(self, i: int) -> np.ndarray:
+        return np.asarray(self._load(i, "displacement", (3,)), dtype=np.float64)
+
+    @property
+    def warnings(self) -> list[str]:
+        return self.doc.get("warnings", [])

@@ -1,0 +1,38 @@
+"""Tracking of frame-0 vertices through a matched sequence (paper eq. 1).
+
+track_steps(src, store) yields, for each step i, (X, D, track): X[a] the position at frame i
+of the vertex frame-0 vertex a is tracked to, D[a] that vertex's displacement, and track[a]
+its index in frame i; track_{i+1} = map_i[track_i]. One frame and one pair at a time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .io.frames import FrameSource
+from .matching.store import MatchDir
+
+
+def track_steps(src: FrameSource, store: MatchDir):
+    V, _ = src.mesh(0)
+    track = np.arange(len(V))
+    for i in range(len(store)):
+        if i > 0:
+            V, _ = src.mesh(i)
+        if len(V) != store.doc["vertex_counts"][i]:
+            raise ValueError(f"{src.name(i)}: has {len(V)} vertices, the matching expects "
+                             f"{store.doc['vertex_counts'][i]}")
+        D = store.displacement(i)
+        yield V[track], D[track], track
+        track = store.map(i)[track]
+    yield None, None, track  # the tracking into the last frame
+
+
+def tracks(store: MatchDir, n0: int):
+    """track_i for every frame i (frame-0 vertex -> vertex of frame i), in order, from the
+    maps alone."""
+    track = np.arange(n0)
+    yield track
+    for i in range(len(store)):
+        track = store.map(i)[track]
+        yield track
