@@ -1,10 +1,12 @@
-// meshseq-segment: segment a dynamic mesh sequence from mesh files, without Python.
+// meshseq-segment: segment a mesh sequence from mesh files, without Python.
 //
 //   meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]
 //                   [--error average|max|difference] [--neighbours N] [--min-cluster F]
-//                   [--quiet]
+//                   [--matching MATCHDIR] [--quiet]
 //
-// INPUT: mesh files in frame order, directories or glob patterns (OBJ, OFF, PLY).
+// INPUT: mesh files in frame order, directories or glob patterns (OBJ, OFF, PLY); with
+// --matching, a saved matching (meshseq match, docs/matching.md) gives the correspondence of
+// a sequence whose vertices change, and INPUT defaults to its frames.txt.
 // Writes OUT/segmentation.json and OUT/frames/frame_NNNN.ply (docs/output.md), all or
 // nothing. Frames are read one at a time (twice when thresholds are derived), so memory
 // holds two frames whatever the sequence length. Exit 0 on success, 1 on bad input or
@@ -15,12 +17,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "meshseq/io/mesh_io.h"
+#include "meshseq/io/npy.h"
+#include "meshseq/remapping/remap.h"
 #include "meshseq/io/sequence_input.h"
 #include "meshseq/output/output_dir.h"
 #include "meshseq/output/palette.h"
@@ -37,7 +42,8 @@ struct Options {
   std::string out;
   std::optional<double> t_static, t_transf;
   bool absolute = false;
-  std::string error = "difference";
+  std::string error;  // default: difference for a dynamic mesh, average with a matching
+  std::string matching;
   int neighbours = 3;
   double min_cluster = 0.03;
   bool quiet = false;
@@ -45,7 +51,8 @@ struct Options {
 
 const char* kUsage =
     "usage: meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]\n"
-    "                       [--error average|max|difference] [--neighbours N] [--min-cluster F] [--quiet]\n";
+    "                       [--error average|max|difference] [--neighbours N] [--min-cluster F]\n"
+    "                       [--matching MATCHDIR] [--quiet]\n";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "meshseq-segment: " << what << "\n" << kUsage;
@@ -88,6 +95,8 @@ Options parse(int argc, char** argv) {
       o.neighbours = static_cast<int>(number(a, value()));
     } else if (a == "--min-cluster") {
       o.min_cluster = number(a, value());
+    } else if (a == "--matching") {
+      o.matching = value();
     } else if (a == "--quiet" || a == "-q") {
       o.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -96,12 +105,13 @@ Options parse(int argc, char** argv) {
       o.inputs.push_back(a);
     }
   }
-  if (o.inputs.empty()) usage_error("no INPUT given");
+  if (o.inputs.empty() && o.matching.empty()) usage_error("no INPUT given");
   if (o.out.empty()) usage_error("-o OUT is required");
   if (o.t_static && *o.t_static < 0) usage_error("--t-static must be >= 0");
   if (o.t_transf && *o.t_transf <= 0) usage_error("--t-transf must be > 0");
   if (o.neighbours < 0) usage_error("--neighbours must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
+  if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
     parse_error_type(o.error);
   } catch (const std::exception& e) {
@@ -126,6 +136,50 @@ void progress(const Options& o, const char* what, std::size_t k, std::size_t n) 
   if (k == n) std::fprintf(stderr, "\n");
 }
 
+// The frames of a saved matching, in order.
+std::vector<std::string> matching_frames(const std::string& dir) {
+  std::ifstream in(dir + "/frames.txt");
+  if (!in) throw MeshError(dir + ": not a saved matching (no frames.txt)");
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(line);
+  if (out.empty()) throw MeshError(dir + "/frames.txt: lists no frame (a matching of arrays: give INPUT)");
+  return out;
+}
+
+std::string pair_file(const std::string& dir, std::size_t i, const char* what) {
+  char name[64];
+  std::snprintf(name, sizeof name, "/pair_%04zu.%s.npy", i, what);
+  return dir + name;
+}
+
+// Steps of a matched sequence: X and D of the tracked frame-0 vertices; returns the
+// tracking into every frame when `tracks` is given.
+template <class Step>
+void tracked_steps(const std::vector<std::string>& files, const std::string& dir, const TriangleMesh& f0, Step step,
+                   std::vector<std::vector<int>>* tracks = nullptr) {
+  std::vector<int> track(f0.V.size());
+  for (std::size_t a = 0; a < track.size(); ++a) track[a] = static_cast<int>(a);
+  if (tracks) tracks->push_back(track);
+  for (std::size_t i = 0; i + 1 < files.size(); ++i) {
+    const TriangleMesh fi = i == 0 ? f0 : read_mesh(files[i]);
+    const std::vector<int> map = read_npy_int(pair_file(dir, i, "map"));
+    const std::vector<Eigen::Vector3d> disp = read_npy_points(pair_file(dir, i, "displacement"));
+    if (map.size() != fi.V.size() || disp.size() != fi.V.size())
+      throw MeshError(pair_file(dir, i, "map") + ": has " + std::to_string(map.size()) + " entries, " + files[i] +
+                      " has " + std::to_string(fi.V.size()) + " vertices");
+    std::vector<Eigen::Vector3d> X(track.size()), D(track.size());
+    for (std::size_t a = 0; a < track.size(); ++a) {
+      X[a] = fi.V[track[a]];
+      D[a] = disp[track[a]];
+    }
+    step(i, X, D);
+    for (auto& t : track) t = map[t];
+    if (tracks) tracks->push_back(track);
+  }
+}
+
 std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMesh& a) {
   std::vector<Eigen::Vector3d> d(a.V.size());
   for (std::size_t v = 0; v < d.size(); ++v) d[v] = b.V[v] - a.V[v];
@@ -137,32 +191,47 @@ std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMes
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
-    const std::vector<std::string> files = expand_inputs(o.inputs);
+    const bool matched = !o.matching.empty();
+    const std::vector<std::string> files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
     if (files.size() < 2) throw MeshError(files[0] + ": a sequence needs at least 2 frames, got 1");
     OutputDir out(o.out);
     const TriangleMesh f0 = read_mesh(files[0]);
     const double diag = bbox_diagonal(f0.V);
     const double unit = o.absolute ? 1.0 : diag;
-    const bool quiet_tty = o.quiet || !::isatty(2);
     Options po = o;
-    po.quiet = quiet_tty;
+    po.quiet = o.quiet || !::isatty(2);
+    const std::size_t steps = files.size() - 1;
 
     Report report;
     report.diag = diag;
     report.inputs = files;
+    if (matched) report.extra = "{\"matching\": {\"mode\": \"saved\", \"saved\": " + json_string(o.matching) + "}}";
     Params p;
     p.error = parse_error_type(o.error);
     p.neighbours = o.neighbours;
     p.min_cluster = o.min_cluster;
-    if (!o.t_static || !o.t_transf) {
-      ThresholdEstimator est(f0);
+    // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
+    // matching's tracking otherwise.
+    auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
+      if (matched) {
+        tracked_steps(files, o.matching, f0, step, tracks);
+        return;
+      }
       TriangleMesh prev = f0;
       for (std::size_t k = 1; k < files.size(); ++k) {
         TriangleMesh cur = frame(files, k, f0);
-        est.add_step(prev.V, difference(cur, prev));
+        step(k - 1, prev.V, difference(cur, prev));
         prev = std::move(cur);
-        progress(po, "estimating thresholds", k, files.size() - 1);
       }
+    };
+    if (!o.t_static || !o.t_transf) {
+      ThresholdEstimator est(f0);
+      for_steps(
+          [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+            est.add_step(X, D);
+            progress(po, "estimating thresholds", i + 1, steps);
+          },
+          nullptr);
       report.thresholds = est.estimate();
     }
     report.t_static_derived = !o.t_static;
@@ -171,26 +240,26 @@ int main(int argc, char** argv) {
     p.t_transf = o.t_transf ? *o.t_transf * unit : report.thresholds.t_transf;
 
     Segmenter seg(f0, p);
-    report.vertex_counts.push_back(f0.V.size());
-    TriangleMesh prev = f0;
-    for (std::size_t k = 1; k < files.size(); ++k) {
-      TriangleMesh cur = frame(files, k, f0);
-      seg.add_step(prev.V, difference(cur, prev));
-      report.vertex_counts.push_back(cur.V.size());
-      prev = std::move(cur);
-      progress(po, "segmenting", k, files.size() - 1);
-    }
+    std::vector<std::vector<int>> tracks;
+    for_steps(
+        [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+          seg.add_step(X, D);
+          progress(po, "segmenting", i + 1, steps);
+        },
+        matched ? &tracks : nullptr);
     const std::vector<int> labels = seg.labels();
     const auto palette = cluster_palette(seg.adjacency(), labels);
-    std::vector<std::array<std::uint8_t, 3>> rgb(labels.size());
-    for (std::size_t v = 0; v < labels.size(); ++v) rgb[v] = palette.at(labels[v]);
 
     std::filesystem::create_directory(out.path("frames"));
     for (std::size_t k = 0; k < files.size(); ++k) {
-      const TriangleMesh m = k == 0 ? f0 : frame(files, k, f0);
+      const TriangleMesh m = k == 0 ? f0 : matched ? read_mesh(files[k]) : frame(files, k, f0);
+      const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
+      std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
+      for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);
       char name[64];
       std::snprintf(name, sizeof name, "frames/frame_%04zu.ply", k);
-      write_ply(out.path(name), m, labels, rgb);
+      write_ply(out.path(name), m, lk, rgb);
+      report.vertex_counts.push_back(m.V.size());
       progress(po, "writing", k + 1, files.size());
     }
     const std::string json = segmentation_json(seg, report);

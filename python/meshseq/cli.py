@@ -3,6 +3,9 @@
     meshseq segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]
                     [--error average|max|difference] [--neighbours N] [--min-cluster F]
                     [--no-preview] [--quiet]
+                    [--matching auto|identity|cpd|MATCHDIR] [CPD options]
+    meshseq match INPUT... -o MATCHDIR [--beta F] [--lambda F] [--w F] [--tol F] [--max-iter N]
+                  [--projection closest|tangent] [--workers N] [--quiet]
     meshseq demo -o OUT [--noise F] [--frames N] [--vertices N] [--quiet]
 
 Bad input or output gets one line on stderr naming the file and the problem, exit 1;
@@ -39,8 +42,9 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--t-transf", type=_fraction, default=None,
                    help="rigid/stretch tolerance, fraction of the diagonal (default: from the data)")
     p.add_argument("--absolute", action="store_true", help="--t-static and --t-transf are in input units")
-    p.add_argument("--error", choices=ERROR_TYPES, default="difference",
-                   help="error E_T ordering clusters and checking them at later frames (default: difference)")
+    p.add_argument("--error", choices=ERROR_TYPES, default=None,
+                   help="error E_T ordering clusters and checking them at later frames "
+                        "(default: difference for a dynamic mesh, average for a registered sequence)")
     p.add_argument("--neighbours", type=int, default=3, help="n of the extended cluster (default 3)")
     p.add_argument("--min-cluster", type=_fraction, default=0.03,
                    help="clusters under this fraction of the vertices are merged (default 0.03)")
@@ -48,13 +52,42 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
 
+def _match_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("registration (CPD, normalised coordinates; Myronenko & Song 2010)")
+    g.add_argument("--beta", type=float, default=2.0, help="width of the smoothing kernel (default 2)")
+    g.add_argument("--lambda", dest="lam", type=float, default=2.0, help="smoothness weight (default 2)")
+    g.add_argument("--w", type=float, default=0.1, help="outlier weight, in [0, 1) (default 0.1)")
+    g.add_argument("--tol", type=float, default=1e-5, help="relative tolerance on the objective (default 1e-5)")
+    g.add_argument("--max-iter", type=int, default=150, help="iteration cap (default 150)")
+    g.add_argument("--projection", choices=("closest", "tangent"), default="closest",
+                   help="onto the next surface: exact closest point (default) or the paper's tangent plane")
+    g.add_argument("--workers", type=int, default=0, help="worker processes over frame pairs (default: one a core)")
+
+
+def _options(args):
+    from .matching.pair import MatchOptions
+
+    return MatchOptions(beta=args.beta, lam=args.lam, w=args.w, tol=args.tol, max_iter=args.max_iter,
+                        projection=args.projection, workers=args.workers)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="meshseq", description="Motion-based segmentation of mesh sequences.")
     sub = parser.add_subparsers(dest="command", required=True)
     s = sub.add_parser("segment", help="segment a mesh sequence")
-    s.add_argument("inputs", nargs="+", metavar="INPUT", help="mesh files in frame order, a directory or a glob")
+    s.add_argument("inputs", nargs="*", metavar="INPUT",
+                   help="mesh files in frame order, a directory or a glob (default with --matching DIR: its frames)")
     s.add_argument("-o", "--output", required=True, metavar="OUT", help="output folder")
+    s.add_argument("--matching", default="auto", metavar="auto|identity|cpd|MATCHDIR",
+                   help="identity for a dynamic mesh, CPD registration, or a saved matching "
+                        "(default auto: identity when every frame has frame 0's vertices and triangles)")
     _segment_options(s)
+    _match_options(s)
+    m = sub.add_parser("match", help="register every frame pair and save the matching")
+    m.add_argument("inputs", nargs="+", metavar="INPUT", help="mesh files in frame order, a directory or a glob")
+    m.add_argument("-o", "--output", required=True, metavar="MATCHDIR", help="output folder")
+    m.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    _match_options(m)
     d = sub.add_parser("demo", help="generate the built-in sequence, segment it and compare with the truth")
     d.add_argument("-o", "--output", required=True, metavar="OUT", help="output folder")
     d.add_argument("--noise", type=_fraction, default=0.0, help="noise, fraction of the diagonal (default 0)")
@@ -80,15 +113,47 @@ def run_segment(args) -> int:
         raise SystemExit("meshseq: --min-cluster must be below 1")
     stage = _core.OutputDir(os.fspath(args.output))  # refuses an unwritable OUT before any work
     try:
+        if not args.inputs and args.matching in ("auto", "identity", "cpd"):
+            raise ValueError("no INPUT given (INPUT may be left out only with --matching MATCHDIR)")
         result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
                          error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
-                         progress=not args.quiet)
+                         matching=args.matching, match_options=_options(args), progress=not args.quiet)
         save_segmentation(result, args.output, preview=not args.no_preview, quiet=args.quiet, stage=stage)
     except BaseException:
         stage.discard()
         raise
     if not args.quiet:
         print(_summary(result, args.output))
+    return 0
+
+
+def run_match(args) -> int:
+    import warnings
+
+    from .io.frames import FrameSource
+    from .matching.sequence import RegistrationWarning, match_sequence
+
+    options = _options(args)
+    stage = _core.OutputDir(os.fspath(args.output))
+    try:
+        src = FrameSource(args.inputs)
+        if len(src) < 2:
+            raise _core.MeshError(f"{src.name(0)}: a sequence needs at least 2 frames, got 1")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RegistrationWarning)
+            store = match_sequence(src, options, stage.path("m"), progress=not args.quiet)
+        # The staged folder's content becomes MATCHDIR's.
+        for name in os.listdir(stage.path("m")):
+            os.replace(os.path.join(stage.path("m"), name), stage.path(name))
+        os.rmdir(stage.path("m"))
+        stage.commit()
+    except BaseException:
+        stage.discard()
+        raise
+    for w in store.warnings:
+        print(f"meshseq: warning: {w}", file=sys.stderr)
+    if not args.quiet:
+        print(f"{len(src)} frames, {len(store)} pairs matched -> {args.output}")
     return 0
 
 
@@ -117,7 +182,7 @@ def run_demo(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return run_segment(args) if args.command == "segment" else run_demo(args)
+        return {"segment": run_segment, "match": run_match, "demo": run_demo}[args.command](args)
     except (_core.MeshError, ValueError, OSError) as e:
         print(f"meshseq: {e}", file=sys.stderr)
         return 1

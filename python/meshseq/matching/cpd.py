@@ -51,8 +51,12 @@ def _sigma2(X: np.ndarray, T: np.ndarray, Pt1: np.ndarray, P1: np.ndarray, PX: n
     return max(float(s / (Np * 3)), 1e-12)
 
 
-def _estep_dense(X, T, sigma2, w):
-    """Full E-step on (small) subsamples, in float32 and in place: P is M x N here."""
+def _estep_dense(X, T, sigma2, w, a, pi):
+    """Full E-step on (small) subsamples, in float32 and in place: P is M x N here.
+
+    a (N,): weight of every point of X, pi (M,): mixture weight of every point of T (both
+    mean 1); the uniform CPD has both 1.
+    """
     M, N = len(T), len(X)
     X32, T32 = X.astype(np.float32), T.astype(np.float32)
     P = T32 @ X32.T
@@ -62,23 +66,34 @@ def _estep_dense(X, T, sigma2, w):
     np.minimum(P, 0.0, out=P)
     P *= np.float32(1.0 / (2.0 * sigma2))
     np.exp(P, out=P)
+    P *= pi.astype(np.float32)[:, None]
     c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
     den = P.sum(0, dtype=np.float64) + c
-    P *= (1.0 / den).astype(np.float32)[None, :]
-    return P.sum(1, dtype=np.float64), P.sum(0, dtype=np.float64), (P @ X32).astype(np.float64), -np.log(den).sum()
+    P *= (a / den).astype(np.float32)[None, :]
+    return P.sum(1, dtype=np.float64), P.sum(0, dtype=np.float64), (P @ X32).astype(np.float64), -(a * np.log(den)).sum()
 
 
-def _estep_knn(tree, X, T, sigma2, w, K):
+def _estep_knn(tree, X, T, sigma2, w, K, a, pi):
     M, N = len(T), len(X)
     d, idx = tree.query(T, k=K)
-    P = np.exp(-(d * d) / (2.0 * sigma2))
+    P = np.exp(-(d * d) / (2.0 * sigma2)) * pi[:, None]
     c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
-    den = np.bincount(idx.ravel(), weights=P.ravel(), minlength=N) + c
-    P /= den[idx]
+    # A point of X that no point of T has among its K nearest gets no mass (den 0 when w = 0).
+    den = np.maximum(np.bincount(idx.ravel(), weights=P.ravel(), minlength=N) + c, 1e-300)
+    P *= (a / den)[idx]
     P1 = P.sum(1)
     Pt1 = np.bincount(idx.ravel(), weights=P.ravel(), minlength=N)
     PX = np.einsum("mk,mkd->md", P, X[idx])
-    return P1, Pt1, PX, -np.log(den).sum()
+    return P1, Pt1, PX, -(a * np.log(den)).sum()
+
+
+def vertex_areas(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """A third of the area of the triangles around every vertex, scaled to mean 1 (1 for a
+    vertex in no triangle)."""
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+    out = np.bincount(F.ravel(), weights=np.repeat(area / 3.0, 3), minlength=len(V))
+    out[out <= 0] = out[out > 0].mean() if (out > 0).any() else 1.0
+    return out / out.mean()
 
 
 class _Field:
@@ -113,11 +128,16 @@ class _Field:
 
 def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: float = 2.0, w: float = 0.1,
                    tol: float = 1e-5, max_iter: int = 150, inducing: int = 300, coarse: int = 1000,
-                   neighbours: int = 12, fine_iter: int = 10, seed: int = 0) -> CPDResult:
+                   neighbours: int = 12, fine_iter: int = 10, sigma2: float | None = None,
+                   y_weights: np.ndarray | None = None, x_weights: np.ndarray | None = None,
+                   seed: int = 0) -> CPDResult:
     """Register Y (M, 3, moving) onto X (N, 3, fixed); see the module doc.
 
     beta, lam, w, tol, max_iter: CPD's parameters (normalised units), max_iter for the coarse
-    stage; inducing: number k of inducing points of the field; coarse: subsample size of each
+    stage; y_weights, x_weights: surface area of every point (vertex_areas), which makes the
+    fit independent of how densely each surface is sampled (None: uniform, plain CPD);
+    sigma2: the starting variance (normalised units; None: CPD's, from all pairs);
+    inducing: number k of inducing points of the field; coarse: subsample size of each
     set in the coarse stage; neighbours: K of the truncated E-step; fine_iter: iteration cap of
     the fine stage. Deterministic for a given seed.
     """
@@ -128,23 +148,29 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
     if not 0 <= w < 1:
         raise ValueError("w must be in [0, 1)")
     rng = np.random.default_rng(seed)
+    pi_all = np.ones(len(Y)) if y_weights is None else np.asarray(y_weights, float) / np.mean(y_weights)
+    a_all = np.ones(len(X)) if x_weights is None else np.asarray(x_weights, float) / np.mean(x_weights)
     Yn, _, _ = _normalise(Y)
     Xn, xmean, xscale = _normalise(X)
 
-    ys = rng.choice(len(Yn), min(coarse, len(Yn)), replace=False)
-    xs = rng.choice(len(Xn), min(coarse, len(Xn)), replace=False)
+    # Coarse subsamples drawn in proportion to the points' weights: a uniform sample of each
+    # surface when the weights are areas, whose own weights are then equal.
+    ys = rng.choice(len(Yn), min(coarse, len(Yn)), replace=False, p=pi_all / pi_all.sum())
+    xs = rng.choice(len(Xn), min(coarse, len(Xn)), replace=False, p=a_all / a_all.sum())
     C = Yn[ys[: min(inducing, len(ys))]]
     field = _Field(C, beta)
 
     # Coarse stage: subsamples, dense E-step.
     Ys, Xs = Yn[ys], Xn[xs]
+    pi_s, a_s = np.ones(len(ys)), np.ones(len(xs))
     Gsc = field.features(Ys)
     T = Ys.copy()
-    # sigma2 = mean over all pairs of |x - y|^2 / 3, from the sums.
-    sigma2 = float(((Xs * Xs).sum(1).mean() + (Ys * Ys).sum(1).mean() - 2.0 * Xs.mean(0) @ Ys.mean(0)) / 3.0)
+    # sigma2 = mean over all pairs of |x - y|^2 / 3, from the sums (CPD's start), unless given.
+    if sigma2 is None:
+        sigma2 = float(((Xs * Xs).sum(1).mean() + (Ys * Ys).sum(1).mean() - 2.0 * Xs.mean(0) @ Ys.mean(0)) / 3.0)
     L_old, converged, it = np.inf, False, 0
     for it in range(1, max_iter + 1):
-        P1, Pt1, PX, L = _estep_dense(Xs, T, sigma2, w)
+        P1, Pt1, PX, L = _estep_dense(Xs, T, sigma2, w, a_s, pi_s)
         L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
         field.mstep(Ys, Gsc, P1, PX, sigma2, lam)
         T = Ys + field.at(Gsc)
@@ -164,7 +190,7 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
     K = min(neighbours, len(Xn))
     L_old, fine_conv = np.inf, False
     for fit in range(1, fine_iter + 1):
-        P1, Pt1, PX, L = _estep_knn(tree, Xn, T, sigma2, w, K)
+        P1, Pt1, PX, L = _estep_knn(tree, Xn, T, sigma2, w, K, a_all, pi_all)
         L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
         field.mstep(Yn, Gyc, P1, PX, sigma2, lam)
         T = Yn + field.at(Gyc)

@@ -14,7 +14,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .. import _core
-from .cpd import deformable_cpd
+from .cpd import deformable_cpd, vertex_areas
 
 PROJECTIONS = ("closest", "tangent")
 
@@ -52,6 +52,11 @@ class MatchOptions:
 # A registration that covers the next frame leaves each of its vertices within about one
 # edge of a registered point; three edge lengths on average means whole regions were missed.
 COVERAGE_LIMIT = 3.0
+# Articulated, rigid and locally stretched motions keep most edges' lengths: a registration
+# that changes the median edge by more than 15 % squashed or blew up the surface to fit a
+# shape it is not (measured: good pairs of the horse, camel, gears and generated sequences
+# 0.009-0.063, unrelated shapes 0.195 and more; docs/matching.md).
+DISTORTION_LIMIT = float(np.log(1.15))
 
 
 @dataclass
@@ -73,20 +78,26 @@ def median_edge(V: np.ndarray, F: np.ndarray) -> float:
     return float(np.median(np.linalg.norm(e, axis=1))) or 1.0
 
 
-def match_pair(V: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions) -> PairMatch:
-    """Match frame i (vertices V) to frame i+1 (Vn, Fn); see the module doc."""
-    reg = deformable_cpd(V, Vn, **options.cpd())
+def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions) -> PairMatch:
+    """Match frame i (V, F) to frame i+1 (Vn, Fn); see the module doc. Points are weighted by
+    their surface area, so that the registration does not depend on the sampling density."""
+    reg = deformable_cpd(V, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn), **options.cpd())
     R = reg.registered
     P = _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
     _, nearest = tree.query(R)
     edge = median_edge(Vn, Fn)
     cover, _ = cKDTree(R).query(Vn)
+    e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    before = np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
+    after = np.linalg.norm(R[e[:, 0]] - R[e[:, 1]], axis=1)
+    distortion = float(np.median(np.abs(np.log(np.maximum(after, 1e-300) / np.maximum(before, 1e-300)))))
     quality = {
         "coverage": float(cover.mean() / edge),
         "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),
+        "distortion": distortion,
         "iterations": int(reg.iterations),
         "converged": bool(reg.converged),
     }
     return PairMatch(map=nearest.astype(np.int32), displacement=P - V, quality=quality,
-                     failed=quality["coverage"] > COVERAGE_LIMIT)
+                     failed=quality["coverage"] > COVERAGE_LIMIT or distortion > DISTORTION_LIMIT)

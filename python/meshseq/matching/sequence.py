@@ -32,9 +32,9 @@ def _load(spec):
 
 def _work(task):
     i, here, there, options = task
-    V, _ = _load(here)
+    V, F = _load(here)
     Vn, Fn = _load(there)
-    return i, match_pair(V, Vn, Fn, options), len(Vn)
+    return i, match_pair(V, F, Vn, Fn, options), len(Vn)
 
 
 def single_blas_thread() -> None:

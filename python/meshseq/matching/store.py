@@ -19,7 +19,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .. import _core
-from .pair import MatchOptions, PairMatch
+from .pair import DISTORTION_LIMIT, MatchOptions, PairMatch
 
 
 class MatchDir:
@@ -43,9 +43,11 @@ class MatchDir:
         self.doc["pairs"].append({"pair": i, "failed": m.failed, **m.quality})
 
     def close(self) -> None:
-        self.doc["warnings"] = [f"pair {p['pair']} ({p['pair']} -> {p['pair'] + 1}) could not be registered: "
-                                f"coverage {p['coverage']:.1f} median edge lengths" for p in self.doc["pairs"]
-                                if p["failed"]]
+        self.doc["warnings"] = [f"frames {p['pair']} -> {p['pair'] + 1} could not be registered: the fit "
+                                f"{'distorts the surface' if p['distortion'] > DISTORTION_LIMIT else 'misses parts of it'}"
+                                f" (median edge length change {np.expm1(p['distortion']):.0%}, coverage "
+                                f"{p['coverage']:.1f} edges); its displacements are not trustworthy"
+                                for p in self.doc["pairs"] if p["failed"]]
         with open(os.path.join(self.path, "frames.txt"), "w") as f:
             f.write("".join(p + "\n" for p in self.doc["inputs"]))
         with open(os.path.join(self.path, "matching.json"), "w") as f:

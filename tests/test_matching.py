@@ -1,0 +1,200 @@
+"""Matching (paper Section 3) against known deformations, and the unconstrained pipeline."""
+
+import json
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import meshseq
+from meshseq import _core, synthetic
+from meshseq.matching.cpd import deformable_cpd, vertex_areas
+from meshseq.matching.pair import MatchOptions, PairMatch, match_pair
+from meshseq.matching.sequence import RegistrationWarning
+from meshseq.matching.store import MatchDir
+
+
+@pytest.fixture(scope="module")
+def surfaces():
+    """One generated surface sampled twice on its own (1200 and 1000 vertices)."""
+    V, F = synthetic.tube_mesh(3.0, 0.6, 60, 30, relief=0.2)
+    A, FA, _ = _core.decimate(V, F, 1200, 1)
+    B, FB, _ = _core.decimate(V, F, 1000, 2)
+    return A, FA, B, FB, float(np.linalg.norm(V.max(0) - V.min(0)))
+
+
+def bend(P):
+    Q = P.copy()
+    Q[:, 1] += 0.25 * np.sin(1.2 * P[:, 0])
+    Q[:, 2] += 0.1 * P[:, 0]
+    return Q
+
+
+def rigid(P):
+    a = np.radians(10.0)
+    R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
+    return P @ R.T + np.array([0.2, -0.1, 0.05])
+
+
+@pytest.mark.parametrize("deform", [bend, rigid])
+def test_cpd_recovers_known_deformation(surfaces, deform):
+    A, FA, B, FB, diag = surfaces
+    r = deformable_cpd(A, deform(B), y_weights=vertex_areas(A, FA), x_weights=vertex_areas(B, FB))
+    err = np.linalg.norm(r.registered - deform(A), axis=1) / diag
+    assert err.mean() <= 0.01, err.mean()
+
+
+def test_cpd_with_outlier_weight_survives_outliers(surfaces):
+    A, FA, B, FB, diag = surfaces
+    X = bend(B)
+    rng = np.random.default_rng(0)
+    outliers = rng.uniform(X.min(0), X.max(0), size=(len(X) // 10, 3))
+    r = deformable_cpd(A, np.vstack([X, outliers]), w=0.1)
+    err = np.linalg.norm(r.registered - bend(A), axis=1) / diag
+    assert err.mean() <= 0.01, err.mean()
+
+
+def test_cpd_never_builds_dense_full_matrices(surfaces, monkeypatch):
+    """The E-step on all points is the k-NN one; the dense one sees only the subsamples."""
+    import meshseq.matching.cpd as cpd
+
+    A, FA, B, FB, _ = surfaces
+    seen = []
+    dense = cpd._estep_dense
+
+    def spy(X, T, *args):
+        seen.append(len(X) * len(T))
+        return dense(X, T, *args)
+
+    monkeypatch.setattr(cpd, "_estep_dense", spy)
+    deformable_cpd(A, B, coarse=300)
+    assert max(seen) <= 300 * 300
+
+
+def test_projection_lands_on_the_surface(surfaces):
+    _, _, B, FB, _ = surfaces
+    Q = B[::7] + np.random.default_rng(1).normal(scale=0.05, size=B[::7].shape)
+    P = _core.project(B, FB, Q, "closest")
+    again = _core.project(B, FB, P, "closest")
+    assert np.abs(again - P).max() < 1e-9  # closest points are fixed points
+    T = _core.project(B, FB, Q, "tangent")
+    assert np.isfinite(T).all() and np.linalg.norm(T - Q, axis=1).max() < np.linalg.norm(Q - P, axis=1).max() * 3
+
+
+def test_unrelated_shapes_are_reported(surfaces, tmp_path):
+    A, FA, B, FB, _ = surfaces
+    S, FS = synthetic.tube_mesh(0.8, 0.8, 20, 30, relief=0.1)
+    assert not match_pair(A, FA, bend(B), FB, MatchOptions()).failed
+    assert match_pair(A, FA, S, FS, MatchOptions()).failed
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = meshseq.segment([(A, FA), (bend(B), FB), (S, FS)], matching="cpd",
+                                 match_options=MatchOptions(workers=1))
+    assert any(issubclass(w.category, RegistrationWarning) for w in caught)
+    found = result.document["matching"]["warnings"]
+    assert len(found) == 1 and found[0].startswith("frames 1 -> 2 could not be registered")
+    assert [p["failed"] for p in result.document["matching"]["pairs"]] == [False, True]
+
+
+def test_remapping_labels_every_vertex():
+    """Majority, neighbourhood voting, and a component with no matched vertex."""
+    V, F = synthetic.tube_mesh(2.0, 0.3, 20, 12)
+    V2 = V + np.array([5.0, 0, 0])  # a second, separate component
+    Vall, Fall = np.vstack([V, V2]), np.vstack([F, F + len(V)])
+    tracked = np.full(len(V), -1, dtype=np.int32)
+    tracked[::9] = np.arange(0, len(V), 9)  # a few frame-0 vertices reach component one only
+    labels0 = (V[:, 0] > 1.0).astype(np.int32)
+    labels, stats = _core.remap_labels(Vall, Fall.astype(np.int32), tracked, labels0)
+    assert (labels >= 0).all()
+    assert stats["matched"] == len(range(0, len(V), 9)) and stats["nearest"] > 0
+    assert set(np.unique(labels[len(V):])) <= {0, 1}
+    # voting follows the matched labels on the first component
+    assert (labels[: len(V)][V[:, 0] < 0.5] == 0).all() and (labels[: len(V)][V[:, 0] > 1.5] == 1).all()
+
+
+def perfect_matching(seq, path):
+    """The true matching of a generated unconstrained sequence, saved as a MatchDir."""
+    from scipy.spatial import cKDTree
+
+    store = MatchDir.create(str(path), [], [len(f[0]) for f in seq.frames], MatchOptions())
+    for k in range(len(seq.frames) - 1):
+        truth = seq.dynamic.frames[k + 1][0][seq.original[k]]
+        _, m = cKDTree(seq.frames[k + 1][0]).query(truth)
+        store.put(k, PairMatch(map=m.astype(np.int32), displacement=truth - seq.frames[k][0],
+                               quality={"coverage": 0.0, "residual": 0.0, "distortion": 0.0, "iterations": 0,
+                                        "converged": True}, failed=False))
+    store.close()
+    return str(path)
+
+
+def test_unconstrained_sequence_with_known_matching(tmp_path):
+    """Tracking, segmentation and remapping on frames meshed on their own, given the true
+    matching: ARI >= 0.90 per frame on average, start frames within one frame."""
+    seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=0)
+    counts = [len(f[0]) for f in seq.frames]
+    assert min(abs(a - b) / max(a, b) for a, b in zip(counts, counts[1:])) >= 0.10
+    result = meshseq.segment(seq.frames, matching=perfect_matching(seq, tmp_path / "m"))
+    assert [len(lab) for lab in result.labels] == counts
+    scores = [meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(len(counts))]
+    assert np.mean(scores) >= 0.90, scores
+    for part, start in enumerate(seq.starts):
+        ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
+        assert abs(result.cluster(int(ids[n.argmax()]))["first_frame"] - start) <= 1, part
+
+
+def test_unconstrained_sequence_with_cpd_labels_every_frame():
+    seq = synthetic.unconstrained_tube(frames=4, vertices=1500, seed=1)
+    result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
+    assert result.document["matching"]["mode"] == "cpd"
+    assert result.parameters["error"] == "average"
+    final = set(result.final_clusters)
+    for k, (V, _) in enumerate(seq.frames):
+        assert len(result.labels[k]) == len(V)
+        assert set(np.unique(result.labels[k])) <= final
+
+
+def test_saved_matching_is_read_by_both_programs(tmp_path):
+    from conftest import write_obj
+
+    seq = synthetic.unconstrained_tube(frames=4, vertices=1200, seed=2)
+    d = tmp_path / "seq"
+    d.mkdir()
+    for k, (V, F) in enumerate(seq.frames):
+        write_obj(d / f"f{k}.obj", V, F)
+    m = tmp_path / "match"
+    proc = subprocess.run([sys.executable, "-m", "meshseq", "match", str(d), "-o", str(m), "--quiet",
+                           "--workers", "1"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads((m / "matching.json").read_text())
+    assert doc["frames"] == 4 and len(doc["pairs"]) == 3
+    assert np.load(m / "pair_0000.map.npy").dtype == np.int32
+    py = subprocess.run([sys.executable, "-m", "meshseq", "segment", "--matching", str(m), "-o",
+                         str(tmp_path / "py"), "--quiet"], capture_output=True, text=True)
+    cpp = subprocess.run(["meshseq-segment", "--matching", str(m), "-o", str(tmp_path / "cpp"), "--quiet"],
+                         capture_output=True, text=True)
+    assert py.returncode == 0 and cpp.returncode == 0, py.stderr + cpp.stderr
+    a = json.loads((tmp_path / "py" / "segmentation.json").read_text())
+    b = json.loads((tmp_path / "cpp" / "segmentation.json").read_text())
+    assert a["final_clusters"] == b["final_clusters"] and a["vertex_counts"] == b["vertex_counts"]
+    labels = np.load(tmp_path / "py" / "labels.npz")
+    from test_outputs import read_ply_cluster
+
+    for k in range(4):
+        assert np.array_equal(read_ply_cluster(tmp_path / "cpp" / "frames" / f"frame_{k:04d}.ply")["cluster"],
+                              labels[f"frame_{k:04d}"])
+
+
+def test_broken_matching_is_refused(tmp_path):
+    seq = synthetic.unconstrained_tube(frames=3, vertices=800, seed=3)
+    m = tmp_path / "m"
+    meshseq.segment(seq.frames, matching="cpd")  # sanity: works in memory
+    store = MatchDir.create(str(m), [], [len(f[0]) for f in seq.frames], MatchOptions())
+    store.close()  # no pair files
+    with pytest.raises(meshseq.MeshError, match="pair_0000.displacement.npy: cannot read"):
+        meshseq.segment(seq.frames, matching=str(m))
+    proc = subprocess.run(["meshseq-segment", "--matching", str(m), "-o", str(tmp_path / "o")], capture_output=True,
+                          text=True)
+    assert proc.returncode == 1 and len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
