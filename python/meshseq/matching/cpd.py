@@ -126,6 +126,22 @@ class _Field:
         return lam / 2.0 * float((self.B * self.B).sum())
 
 
+def _em(estep, Y, X, Phi, field, sigma2, lam, tol, iterations):
+    """CPD's EM iterations on Y -> X with the E-step given; returns (T, sigma2, iterations,
+    converged). Stops when the objective changes by less than tol, relatively."""
+    L_old, T = np.inf, Y + field.at(Phi)
+    for it in range(1, iterations + 1):
+        P1, Pt1, PX, L = estep(T, sigma2)
+        L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
+        field.mstep(Y, Phi, P1, PX, sigma2, lam)
+        T = Y + field.at(Phi)
+        sigma2 = _sigma2(X, T, Pt1, P1, PX, P1.sum())
+        if np.isfinite(L_old) and abs(L_old - L) <= tol * abs(L):
+            return T, sigma2, it, True
+        L_old = L
+    return T, sigma2, iterations, False
+
+
 def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: float = 2.0, w: float = 0.1,
                    tol: float = 1e-5, max_iter: int = 150, inducing: int = 300, coarse: int = 1000,
                    neighbours: int = 12, fine_iter: int = 10, sigma2: float | None = None,
@@ -162,42 +178,22 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
 
     # Coarse stage: subsamples, dense E-step.
     Ys, Xs = Yn[ys], Xn[xs]
-    pi_s, a_s = np.ones(len(ys)), np.ones(len(xs))
-    Gsc = field.features(Ys)
-    T = Ys.copy()
+    ones_y, ones_x = np.ones(len(ys)), np.ones(len(xs))
     # sigma2 = mean over all pairs of |x - y|^2 / 3, from the sums (CPD's start), unless given.
     if sigma2 is None:
         sigma2 = float(((Xs * Xs).sum(1).mean() + (Ys * Ys).sum(1).mean() - 2.0 * Xs.mean(0) @ Ys.mean(0)) / 3.0)
-    L_old, converged, it = np.inf, False, 0
-    for it in range(1, max_iter + 1):
-        P1, Pt1, PX, L = _estep_dense(Xs, T, sigma2, w, a_s, pi_s)
-        L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
-        field.mstep(Ys, Gsc, P1, PX, sigma2, lam)
-        T = Ys + field.at(Gsc)
-        sigma2 = _sigma2(Xs, T, Pt1, P1, PX, P1.sum())
-        if np.isfinite(L_old) and abs(L_old - L) <= tol * abs(L):
-            converged = True
-            break
-        L_old = L
+    T, sigma2, it, converged = _em(lambda T_, s2: _estep_dense(Xs, T_, s2, w, ones_x, ones_y), Ys, Xs,
+                                   field.features(Ys), field, sigma2, lam, tol, max_iter)
 
     # Fine stage: every point, E-step on the K nearest points of X.
-    Gyc = field.features(Yn)
-    T = Yn + field.at(Gyc)
+    Phi = field.features(Yn)
+    T = Yn + field.at(Phi)
     tree = cKDTree(Xn)
     # The subsample's sigma is larger than the full sets' spacing allows: restart it here.
     d, _ = tree.query(T, k=1)
     sigma2 = min(sigma2, max(float((d * d).mean()) / 3.0, 1e-10)) if converged else sigma2
     K = min(neighbours, len(Xn))
-    L_old, fine_conv = np.inf, False
-    for fit in range(1, fine_iter + 1):
-        P1, Pt1, PX, L = _estep_knn(tree, Xn, T, sigma2, w, K, a_all, pi_all)
-        L += 1.5 * P1.sum() * np.log(sigma2) + field.energy(lam)
-        field.mstep(Yn, Gyc, P1, PX, sigma2, lam)
-        T = Yn + field.at(Gyc)
-        sigma2 = _sigma2(Xn, T, Pt1, P1, PX, P1.sum())
-        if np.isfinite(L_old) and abs(L_old - L) <= tol * abs(L):
-            fine_conv = True
-            break
-        L_old = L
+    T, sigma2, fit, fine_conv = _em(lambda T_, s2: _estep_knn(tree, Xn, T_, s2, w, K, a_all, pi_all), Yn, Xn,
+                                    Phi, field, sigma2, lam, tol, fine_iter)
     return CPDResult(registered=T * xscale + xmean, sigma2=sigma2, iterations=it + fit,
                      converged=converged and fine_conv)
