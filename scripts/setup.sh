@@ -27,7 +27,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 . .venv/bin/activate
 python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
-python - <<'PY' || python -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.10" numpy scipy pytest
+python - 2>/dev/null <<'PY' || python -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.10" numpy scipy pytest
 import importlib, sys
 for m in ("scikit_build_core", "pybind11", "numpy", "scipy", "pytest"):
     importlib.import_module(m)

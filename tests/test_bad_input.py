@@ -82,6 +82,16 @@ def test_unwritable_output_is_refused(tmp_path, good, runner):
     assert blocker.read_text() == "not a folder"
 
 
+def test_missing_parent_folders_are_made_and_removed_on_failure(tmp_path, clean_sequence, good):
+    out = tmp_path / "a" / "b" / "out"
+    assert run(good[0], good[1], "-o", out, "--quiet").returncode == 0
+    assert (out / "segmentation.json").exists()
+    bad = bad_cases(tmp_path, clean_sequence)["nan"]
+    proc = run(good[0], bad, "-o", tmp_path / "c" / "d" / "out", "--quiet")
+    assert proc.returncode == 1
+    assert not (tmp_path / "c").exists()
+
+
 def test_existing_output_is_left_alone_on_failure(tmp_path, clean_sequence, good):
     out = tmp_path / "out"
     out.mkdir()

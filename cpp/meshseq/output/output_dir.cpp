@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 #include "meshseq/io/mesh_io.h"
 
 namespace meshseq {
@@ -12,12 +14,26 @@ OutputDir::OutputDir(const std::string& out) : out_(fs::absolute(out)) {
   std::error_code ec;
   if (fs::exists(out_, ec) && !fs::is_directory(out_, ec)) throw MeshError(out + ": exists and is not a directory");
   const fs::path parent = out_.parent_path();
-  if (!fs::is_directory(parent, ec)) throw MeshError(out + ": parent folder " + parent.string() + " does not exist");
+  // Missing parent folders are made (and removed again if nothing is committed).
+  for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) created_.push_back(p);
+  std::reverse(created_.begin(), created_.end());
+  for (const auto& p : created_)
+    if (!fs::create_directory(p, ec)) {
+      remove_created();
+      throw MeshError(out + ": cannot create the folder " + p.string() + " (" + ec.message() + ")");
+    }
+  if (!fs::is_directory(parent, ec)) throw MeshError(out + ": parent " + parent.string() + " is not a folder");
   const fs::path probe = fs::exists(out_, ec) ? out_ : parent;
-  if (::access(probe.c_str(), W_OK) != 0) throw MeshError(out + ": not writable");
+  if (::access(probe.c_str(), W_OK) != 0) {
+    remove_created();
+    throw MeshError(out + ": not writable");
+  }
   stage_ = parent / ("." + out_.filename().string() + ".meshseq-" + std::to_string(::getpid()));
   fs::remove_all(stage_, ec);
-  if (!fs::create_directory(stage_, ec)) throw MeshError(out + ": cannot create a staging folder (" + ec.message() + ")");
+  if (!fs::create_directory(stage_, ec)) {
+    remove_created();
+    throw MeshError(out + ": cannot create a staging folder (" + ec.message() + ")");
+  }
 }
 
 OutputDir::~OutputDir() { discard(); }
@@ -26,8 +42,15 @@ void OutputDir::discard() {
   if (!committed_) {
     std::error_code ec;
     fs::remove_all(stage_, ec);
+    remove_created();
     committed_ = true;
   }
+}
+
+void OutputDir::remove_created() {
+  std::error_code ec;
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) fs::remove(*it, ec);  // only if empty
+  created_.clear();
 }
 
 std::string OutputDir::path(const std::string& name) const { return (stage_ / name).string(); }
