@@ -1,0 +1,104 @@
+// Projection, nearest vertices, remapping, .npy and decimation on hand-checkable inputs.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <set>
+
+#include "meshseq/io/mesh_io.h"
+#include "meshseq/io/npy.h"
+#include "meshseq/matching/decimate.h"
+#include "meshseq/matching/projection.h"
+#include "meshseq/remapping/remap.h"
+
+using namespace meshseq;
+
+namespace {
+// The unit square in z = 0 as two triangles.
+TriangleMesh square() {
+  TriangleMesh m;
+  m.V = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.F = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+TriangleMesh grid(int n) {
+  TriangleMesh m;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) m.V.emplace_back(i, j, 0.0);
+  auto id = [&](int i, int j) { return i * (n + 1) + j; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("Closest points on a square", "[projection]") {
+  const auto P = project_closest(square(), {{0.25, 0.5, 2.0}, {2.0, 0.5, -1.0}, {-1, -1, 0}});
+  CHECK((P[0] - Eigen::Vector3d(0.25, 0.5, 0)).norm() < 1e-12);
+  CHECK((P[1] - Eigen::Vector3d(1.0, 0.5, 0)).norm() < 1e-12);
+  CHECK((P[2] - Eigen::Vector3d(0, 0, 0)).norm() < 1e-12);
+}
+
+TEST_CASE("Tangent-plane projection drops the normal component", "[projection]") {
+  const auto P = project_tangent(square(), {{0.9, 0.8, 0.3}});
+  CHECK(std::abs(P[0].z()) < 1e-12);
+  CHECK((P[0].head<2>() - Eigen::Vector2d(0.9, 0.8)).norm() < 1e-12);
+}
+
+TEST_CASE("Nearest vertices", "[projection]") {
+  const auto n = nearest_vertices(square().V, {{0.9, 0.1, 0}, {0.1, 0.8, 3}, {0.6, 0.6, 0}});
+  CHECK(n == std::vector<int>{1, 3, 2});
+}
+
+TEST_CASE("Remapping: majority, voting, and a component nothing reached", "[remap]") {
+  TriangleMesh m = grid(4);  // 25 vertices
+  const std::size_t first = m.V.size();
+  for (const auto& v : grid(1).V) m.V.push_back(v + Eigen::Vector3d(10, 0, 0));  // a separate square
+  for (const auto& f : grid(1).F) m.F.push_back({f[0] + int(first), f[1] + int(first), f[2] + int(first)});
+  // Three frame-0 vertices reach vertex 0 (two with label 7, one with 3); one reaches vertex 24.
+  const std::vector<int> tracked = {0, 0, 0, 24};
+  const std::vector<int> labels0 = {7, 7, 3, 5};
+  RemapStats st;
+  const auto l = remap_labels(m, tracked, labels0, &st);
+  CHECK(l[0] == 7);
+  CHECK(l[24] == 5);
+  CHECK(st.matched == 2);
+  CHECK(st.voted == 23);
+  CHECK(st.nearest == 4);
+  for (int v : l) CHECK((v == 7 || v == 5));
+  // The separate square is nearest to vertex 24's corner (x = 4): label 5.
+  for (std::size_t v = first; v < m.V.size(); ++v) CHECK(l[v] == 5);
+}
+
+TEST_CASE(".npy round trip, and refusal of another dtype", "[npy]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("meshseq_npy_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<int> ints = {3, -1, 7, 42};
+  const std::vector<Eigen::Vector3d> pts = {{1, 2, 3}, {-4.5, 0, 1e-9}};
+  write_npy_int((dir / "i.npy").string(), ints);
+  write_npy_points((dir / "p.npy").string(), pts);
+  CHECK(read_npy_int((dir / "i.npy").string()) == ints);
+  const auto back = read_npy_points((dir / "p.npy").string());
+  REQUIRE(back.size() == 2);
+  CHECK((back[1] - pts[1]).norm() == 0.0);
+  CHECK_THROWS_AS(read_npy_int((dir / "p.npy").string()), MeshError);
+  CHECK_THROWS_AS(read_npy_points((dir / "missing.npy").string()), MeshError);
+}
+
+TEST_CASE("Decimation keeps original vertices and reaches the target", "[decimate]") {
+  const TriangleMesh m = grid(20);  // 441 vertices, an open sheet
+  const Decimated d = decimate(m, 200, 1);
+  CHECK(d.mesh.V.size() <= 210);
+  CHECK(d.mesh.V.size() >= 190);
+  REQUIRE(d.original.size() == d.mesh.V.size());
+  std::set<int> seen;
+  for (std::size_t k = 0; k < d.original.size(); ++k) {
+    CHECK((d.mesh.V[k] - m.V[d.original[k]]).norm() == 0.0);
+    seen.insert(d.original[k]);
+  }
+  CHECK(seen.size() == d.original.size());
+  for (const auto& f : d.mesh.F)
+    for (int i : f) CHECK((i >= 0 && i < static_cast<int>(d.mesh.V.size())));
+}
