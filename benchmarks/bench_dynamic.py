@@ -19,14 +19,12 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import data_dir, peak_rss_mb, reposing_errors, timed  # noqa: E402
-
 import meshseq  # noqa: E402
+from common import data_dir, peak_rss_mb, reposing_errors, timed  # noqa: E402
 from meshseq import _core, synthetic  # noqa: E402
 from meshseq.output.writer import save_segmentation  # noqa: E402
 
@@ -134,7 +132,6 @@ def scaling(sizes):
         seq = synthetic.articulated_tube(frames=12, vertices=n)
         frames = [f[0] for f in seq.frames]
         F = seq.frames[0][1]
-        t0 = time.perf_counter()
         seg, st, _ = segment_arrays(frames, F)
         nv = len(frames[0])
         per = st["segment"] / (nv * np.log(nv))

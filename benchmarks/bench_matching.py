@@ -18,7 +18,6 @@ Each measurement runs in its own process, so that peak memory is its own.
 from __future__ import annotations
 
 import argparse
-import glob
 import json
 import os
 import subprocess
@@ -41,7 +40,8 @@ t = time.perf_counter()
 m = match_pair(V1, F1, Vd, Fd, MatchOptions())
 el = time.perf_counter() - t
 e = np.linalg.norm(V1 + m.displacement - V2, axis=1) / diag
-print(json.dumps({"time": el, "mean": float(e.mean()), "max": float(e.max()), "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(json.dumps({"time": el, "mean": float(e.mean()), "max": float(e.max()), "rss": rss,
                   "quality": m.quality, "vertices": [len(V1), len(Vd)]}))
 """
 
@@ -84,14 +84,16 @@ else:
     result = meshseq.segment(files)
 el = time.perf_counter() - t
 save_segmentation(result, out)
-info = {"time": el, "frames": len(result.labels), "vertices": [int(min(result.document["vertex_counts"])), int(max(result.document["vertex_counts"]))],
+counts = result.document["vertex_counts"]
+info = {"time": el, "frames": len(result.labels), "vertices": [int(min(counts)), int(max(counts))],
         "clusters": len(result.final_clusters), "t_transf": result.parameters["t_transf_fraction"],
         "error": result.parameters["error"], "warnings": result.document["matching"].get("warnings", []),
         "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 if decimate:
     ref = meshseq.segment([f for f in full])
     info["ari_frame0"] = meshseq.adjusted_rand_index(result.labels[0], ref.labels[0][origs[0]])
-    info["ari_mean"] = float(np.mean([meshseq.adjusted_rand_index(result.labels[k], ref.labels[0][origs[k]]) for k in range(len(full))]))
+    info["ari_mean"] = float(np.mean([meshseq.adjusted_rand_index(result.labels[k], ref.labels[0][origs[k]])
+                                      for k in range(len(full))]))
     info["dynamic_clusters"] = len(ref.final_clusters)
 print(json.dumps(info))
 """

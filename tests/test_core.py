@@ -1,8 +1,7 @@
 """The C++ core through its bindings: Horn fits, I/O order, adjusted Rand index."""
 
-import numpy as np
-
 import meshseq
+import numpy as np
 from meshseq import _core
 
 

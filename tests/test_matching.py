@@ -5,10 +5,9 @@ import subprocess
 import sys
 import warnings
 
+import meshseq
 import numpy as np
 import pytest
-
-import meshseq
 from meshseq import _core, synthetic
 from meshseq.matching.cpd import deformable_cpd, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, match_pair

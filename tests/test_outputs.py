@@ -4,10 +4,9 @@ import json
 import subprocess
 import sys
 
+import meshseq
 import numpy as np
 import pytest
-
-import meshseq
 from meshseq.output.png import decode_png_size
 
 

@@ -1,12 +1,10 @@
 """Segmentation of generated sequences against their ground truth."""
 
+import meshseq
 import numpy as np
 import pytest
-
-import meshseq
-from meshseq import synthetic
-
 from conftest import NOISY
+from meshseq import synthetic
 
 
 def majority_cluster(result, seq, part):

@@ -11,11 +11,11 @@ each motion starts (Arcila et al., WSCG 2010; see docs/method.md).
     result.save("out/")                          # segmentation.json, labels.npz, frames/, preview.png
 """
 
+from . import synthetic
 from ._core import MeshError
+from .evaluation import adjusted_rand_index
 from .io.frames import read_mesh
 from .segmentation.api import Segmentation, segment
-from .evaluation import adjusted_rand_index
-from . import synthetic
 
 __all__ = ["segment", "Segmentation", "read_mesh", "MeshError", "adjusted_rand_index", "synthetic"]
 __version__ = "0.1.0"

@@ -30,7 +30,7 @@ def _fraction(text: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}")
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
     if not np.isfinite(v) or v < 0:
         raise argparse.ArgumentTypeError(f"must be a non-negative number: {text!r}")
     return v

@@ -8,12 +8,11 @@ and go straight to the MatchDir on disk, so memory does not grow with the number
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
 import sys
 import warnings
 from concurrent.futures import ProcessPoolExecutor
-
-import multiprocessing as mp
 
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress

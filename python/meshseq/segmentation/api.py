@@ -14,7 +14,7 @@ from typing import Any, Optional
 import numpy as np
 
 from .. import _core
-from ..io.frames import FrameSource, FramesLike
+from ..io.frames import FramesLike, FrameSource
 from ..progress import Progress
 
 ERROR_TYPES = ("average", "max", "difference")
