@@ -197,3 +197,20 @@ def test_broken_matching_is_refused(tmp_path):
                           text=True)
     assert proc.returncode == 1 and len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "o").exists()
+
+
+def test_cli_reports_an_unregistrable_pair_in_one_line(tmp_path, surfaces):
+    A, FA, B, FB, _ = surfaces
+    S, FS = synthetic.tube_mesh(0.8, 0.8, 20, 30, relief=0.1)
+    d = tmp_path / "seq"
+    d.mkdir()
+    for k, (V, F) in enumerate([(A, FA), (bend(B), FB), (S, FS)]):
+        _core.write_ply(str(d / f"f{k}.ply"), V, F.astype(np.int32), np.zeros(len(V), np.int32),
+                        np.zeros((len(V), 3), np.uint8))
+    proc = subprocess.run([sys.executable, "-m", "meshseq", "segment", str(d), "-o", str(tmp_path / "o"), "--quiet",
+                           "--workers", "1"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("meshseq: warning: frames 1 -> 2 could not be registered")
+    doc = json.loads((tmp_path / "o" / "segmentation.json").read_text())
+    assert len(doc["matching"]["warnings"]) == 1

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 
 import numpy as np
 
@@ -106,6 +107,17 @@ def _summary(result, out: str) -> str:
             f"t_transf {p['t_transf_fraction']:.3g} of the diagonal -> {out}")
 
 
+def _registration_warnings(caught) -> None:
+    """Each registration warning as one line on stderr."""
+    from .matching.sequence import RegistrationWarning
+
+    for w in caught:
+        if issubclass(w.category, RegistrationWarning):
+            print(f"meshseq: warning: {w.message}", file=sys.stderr)
+        else:
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+
+
 def run_segment(args) -> int:
     if args.neighbours < 0:
         raise SystemExit("meshseq: --neighbours must be >= 0")
@@ -115,9 +127,12 @@ def run_segment(args) -> int:
     try:
         if not args.inputs and args.matching in ("auto", "identity", "cpd"):
             raise ValueError("no INPUT given (INPUT may be left out only with --matching MATCHDIR)")
-        result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
-                         error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
-                         matching=args.matching, match_options=_options(args), progress=not args.quiet)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
+                             error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
+                             matching=args.matching, match_options=_options(args), progress=not args.quiet)
+        _registration_warnings(caught)
         save_segmentation(result, args.output, preview=not args.no_preview, quiet=args.quiet, stage=stage)
     except BaseException:
         stage.discard()

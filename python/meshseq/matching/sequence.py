@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import sys
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 
@@ -92,6 +91,4 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
     store.close()
     for w in store.warnings:
         warnings.warn(w, RegistrationWarning, stacklevel=2)
-        if progress:
-            print(f"meshseq: warning: {w}", file=sys.stderr)
     return store
