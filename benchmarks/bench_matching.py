@@ -39,9 +39,12 @@ diag = float(np.linalg.norm(V1.max(0) - V1.min(0)))
 t = time.perf_counter()
 m = match_pair(V1, F1, Vd, Fd, MatchOptions())
 el = time.perf_counter() - t
+t = time.perf_counter()
+match_pair(V1, F1, Vd, Fd, MatchOptions())
+warm = time.perf_counter() - t
 e = np.linalg.norm(V1 + m.displacement - V2, axis=1) / diag
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-print(json.dumps({"time": el, "mean": float(e.mean()), "max": float(e.max()), "rss": rss,
+print(json.dumps({"time": el, "warm": warm, "mean": float(e.mean()), "max": float(e.max()), "rss": rss,
                   "quality": m.quality, "vertices": [len(V1), len(Vd)]}))
 """
 
@@ -117,7 +120,7 @@ def main():
         return
     r = run(PAIR, horse)
     print(f"pair horse 01 ({r['vertices'][0]}) -> 02 decimated ({r['vertices'][1]}): meshseq CPD + projection "
-          f"{r['time']:.2f} s wall, peak RSS {r['rss']:.0f} MB, error mean {r['mean']:.3%} max {r['max']:.3%} "
+          f"{r['time']:.2f} s wall (first call in a fresh process; {r['warm']:.2f} s once warm), peak RSS {r['rss']:.0f} MB, error mean {r['mean']:.3%} max {r['max']:.3%} "
           f"of the diagonal ({r['quality']['iterations']} iterations)")
     if not args.skip_pycpd:
         try:

@@ -75,7 +75,7 @@ def _estep_dense(X, T, sigma2, w, a, pi):
 
 def _estep_knn(tree, X, T, sigma2, w, K, a, pi):
     M, N = len(T), len(X)
-    d, idx = tree.query(T, k=K)
+    d, idx = tree.query(T, k=K, workers=-1)
     P = np.exp(-(d * d) / (2.0 * sigma2)) * pi[:, None]
     c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
     # A point of X that no point of T has among its K nearest gets no mass (den 0 when w = 0).
