@@ -33,6 +33,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/cluster_merging.cpp
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
+  cpp/meshseq/segmentation/sequence_relaxation.cpp
   cpp/meshseq/segmentation/segmenter.cpp
   cpp/meshseq/segmentation/thresholds.cpp
 )

@@ -46,6 +46,16 @@ def segment_arrays(frames, F, thresholds=None):
     with timed(times, "segment"):
         for k in range(len(frames) - 1):
             seg.add_step(frames[k], D[k])
+    with timed(times, "relax"):
+        relax = _core.SequenceRelaxation(seg, V0)
+        for _ in range(p.relax_rounds):
+            for X in frames[1:]:
+                relax.fit(X)
+            for X in frames[1:]:
+                relax.score(X)
+            if relax.end_round() == 0:
+                break
+        seg.adopt_labels(relax.labels().astype(np.int32))
     return seg, times, thresholds
 
 
@@ -74,7 +84,8 @@ def horse(args) -> int | None:
     err = reposing_errors(frames, labels, diag)
     print(f"horse gallop: {len(frames)} frames, {len(frames[0])} vertices, diagonal {diag:.4f}")
     print(f"  read {t['read']:.3f} s | thresholds {t['thresholds']:.3f} s | segment {t['segment']:.3f} s "
-          f"({1000 * t['segment'] / (len(frames) - 1):.1f} ms a step) | write {t['write']:.3f} s")
+          f"({1000 * t['segment'] / (len(frames) - 1):.1f} ms a step) + boundary relaxation {t['relax']:.3f} s "
+          f"(frames in memory) | write {t['write']:.3f} s")
     print(f"  peak RSS {peak_rss_mb():.0f} MB (process baseline before reading {rss0:.0f} MB)")
     print(f"  t_static {thr['t_static'] / diag:.5f}, t_transf {thr['t_transf'] / diag:.5f} of the diagonal; "
           f"{len(final)} clusters ({', '.join(sorted(c['kind'] for c in final))})")
@@ -137,7 +148,8 @@ def scaling(sizes):
         per = st["segment"] / (nv * np.log(nv))
         base = base or per
         ari = meshseq.adjusted_rand_index(seg.labels(), seq.parts)
-        print(f"  {nv:7d} vertices: segment {st['segment']:.3f} s, thresholds {st['thresholds']:.3f} s, "
+        print(f"  {nv:7d} vertices: segment {st['segment']:.3f} s + relaxation {st['relax']:.3f} s, "
+              f"thresholds {st['thresholds']:.3f} s, "
               f"time / (n log n) relative to the smallest {per / base:.2f}, ARI {ari:.3f}, "
               f"peak RSS {peak_rss_mb():.0f} MB")
 

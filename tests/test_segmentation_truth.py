@@ -88,3 +88,17 @@ def test_labels_are_connected_clusters(clean_sequence):
         A = sp.coo_matrix((np.ones(3 * len(f)), (f.ravel(), np.roll(f, 1, axis=1).ravel())),
                           shape=(len(sel), len(sel)))
         assert connected_components(A, directed=False)[0] == 1, f"cluster {cid} is not connected"
+
+
+def test_sequence_relaxation_moves_noisy_boundaries_to_the_truth():
+    """Boundaries relaxed over the whole sequence agree better with the truth than per-step ones."""
+    seq = synthetic.articulated_tube(frames=12, vertices=4000, seed=0, **NOISY)
+    per_step = meshseq.segment(seq.frames, relax_rounds=0)
+    relaxed = meshseq.segment(seq.frames)
+    assert relaxed.parameters["relax_rounds"] == 2 and relaxed.parameters["derived"]["relax_rounds"]
+    a = meshseq.adjusted_rand_index(per_step.labels[0], seq.parts)
+    b = meshseq.adjusted_rand_index(relaxed.labels[0], seq.parts)
+    assert b > a and b >= 0.98, (a, b)
+    sizes = {c["id"]: c["size"] for c in relaxed.clusters if c["final"]}
+    ids, counts = np.unique(relaxed.labels[0], return_counts=True)
+    assert sizes == dict(zip(ids.tolist(), counts.tolist()))

@@ -15,6 +15,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/sequence_relaxation.h"
 #include "meshseq/segmentation/thresholds.h"
 
 namespace py = pybind11;
@@ -258,7 +259,8 @@ PYBIND11_MODULE(_core, mod) {
           "error", [](const Params& p) { return to_string(p.error); },
           [](Params& p, const std::string& e) { p.error = parse_error_type(e); })
       .def_readwrite("neighbours", &Params::neighbours)
-      .def_readwrite("min_cluster", &Params::min_cluster);
+      .def_readwrite("min_cluster", &Params::min_cluster)
+      .def_readwrite("relax_rounds", &Params::relax_rounds);
 
   py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
       .def(py::init([](const F64& V, const I32& F) { return new ThresholdEstimator(to_mesh(V, F)); }),
@@ -284,6 +286,33 @@ PYBIND11_MODULE(_core, mod) {
         return d;
       });
 
+  py::class_<SequenceRelaxation>(mod, "SequenceRelaxation")
+      .def(py::init([](const Segmenter& seg, const F64& X0) {
+             std::map<int, ClusterKind> kinds;
+             for (const auto& r : seg.clusters()) kinds[r.id] = r.kind;
+             return new SequenceRelaxation(seg.adjacency(), seg.labels(), kinds, to_points(X0, "X0"));
+           }),
+           py::arg("segmenter"), py::arg("X0"), py::keep_alive<1, 2>(),
+           "Boundary relaxation of a finished Segmenter's clusters over the whole sequence.")
+      .def(
+          "fit",
+          [](SequenceRelaxation& r, const F64& X) {
+            const auto x = to_points(X, "X");
+            py::gil_scoped_release nogil;
+            r.fit(x);
+          },
+          py::arg("X"))
+      .def(
+          "score",
+          [](SequenceRelaxation& r, const F64& X) {
+            const auto x = to_points(X, "X");
+            py::gil_scoped_release nogil;
+            r.score(x);
+          },
+          py::arg("X"))
+      .def("end_round", &SequenceRelaxation::end_round)
+      .def("labels", [](const SequenceRelaxation& r) { return py::array_t<int>(r.labels().size(), r.labels().data()); });
+
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),
            py::arg("vertices"), py::arg("triangles"), py::arg("params"))
@@ -297,6 +326,10 @@ PYBIND11_MODULE(_core, mod) {
           py::arg("X"), py::arg("D"),
           "Step i: X (n,3) positions at frame i of the frame-0 vertices, D (n,3) their displacements.")
       .def_property_readonly("steps", &Segmenter::steps)
+      .def(
+          "adopt_labels",
+          [](Segmenter& s, const I32& labels) { s.adopt_labels(std::vector<int>(labels.data(), labels.data() + labels.size())); },
+          py::arg("labels"))
       .def("labels", [](const Segmenter& s) { auto l = s.labels(); return py::array_t<int>(l.size(), l.data()); })
       .def("reconstruction_rmse", &Segmenter::reconstruction_rmse)
       .def("clusters", [](const Segmenter& s) {

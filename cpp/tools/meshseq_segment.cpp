@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -31,6 +32,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/sequence_relaxation.h"
 #include "meshseq/segmentation/thresholds.h"
 
 using namespace meshseq;
@@ -46,13 +48,14 @@ struct Options {
   std::string matching;
   int neighbours = 3;
   double min_cluster = 0.03;
+  std::optional<int> relax_rounds;  // default: 2 for a dynamic mesh, 0 with a matching (tracking drifts)
   bool quiet = false;
 };
 
 const char* kUsage =
     "usage: meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]\n"
     "                       [--error average|max|difference] [--neighbours N] [--min-cluster F]\n"
-    "                       [--matching MATCHDIR] [--quiet]\n";
+    "                       [--relax-rounds N] [--matching MATCHDIR] [--quiet]\n";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "meshseq-segment: " << what << "\n" << kUsage;
@@ -95,6 +98,8 @@ Options parse(int argc, char** argv) {
       o.neighbours = static_cast<int>(number(a, value()));
     } else if (a == "--min-cluster") {
       o.min_cluster = number(a, value());
+    } else if (a == "--relax-rounds") {
+      o.relax_rounds = static_cast<int>(number(a, value()));
     } else if (a == "--matching") {
       o.matching = value();
     } else if (a == "--quiet" || a == "-q") {
@@ -110,6 +115,7 @@ Options parse(int argc, char** argv) {
   if (o.t_static && *o.t_static < 0) usage_error("--t-static must be >= 0");
   if (o.t_transf && *o.t_transf <= 0) usage_error("--t-transf must be > 0");
   if (o.neighbours < 0) usage_error("--neighbours must be >= 0");
+  if (o.relax_rounds && *o.relax_rounds < 0) usage_error("--relax-rounds must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
@@ -210,6 +216,7 @@ int main(int argc, char** argv) {
     p.error = parse_error_type(o.error);
     p.neighbours = o.neighbours;
     p.min_cluster = o.min_cluster;
+    p.relax_rounds = o.relax_rounds ? *o.relax_rounds : matched ? 0 : 2;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.
     auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
@@ -247,6 +254,32 @@ int main(int argc, char** argv) {
           progress(po, "segmenting", i + 1, steps);
         },
         matched ? &tracks : nullptr);
+    if (p.relax_rounds > 0) {
+      // Boundaries moved to where the whole sequence puts them: positions of the frame-0
+      // vertices at frames 1 .. N-1, read again (through the tracking when matched).
+      std::map<int, ClusterKind> kinds;
+      for (const auto& r : seg.clusters()) kinds[r.id] = r.kind;
+      SequenceRelaxation relax(seg.adjacency(), seg.labels(), kinds, f0.V);
+      auto positions = [&](auto&& use) {
+        for (std::size_t k = 1; k < files.size(); ++k) {
+          const TriangleMesh m = matched ? read_mesh(files[k]) : frame(files, k, f0);
+          if (!matched) {
+            use(m.V);
+            continue;
+          }
+          std::vector<Eigen::Vector3d> X(tracks[k].size());
+          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[k][a]];
+          use(X);
+        }
+      };
+      for (int r = 0; r < p.relax_rounds; ++r) {
+        positions([&](const std::vector<Eigen::Vector3d>& X) { relax.fit(X); });
+        positions([&](const std::vector<Eigen::Vector3d>& X) { relax.score(X); });
+        progress(po, "boundaries", static_cast<std::size_t>(r + 1), static_cast<std::size_t>(p.relax_rounds));
+        if (relax.end_round() == 0) break;
+      }
+      seg.adopt_labels(relax.labels());
+    }
     const std::vector<int> labels = seg.labels();
     const auto palette = cluster_palette(seg.adjacency(), labels);
 

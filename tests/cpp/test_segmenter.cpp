@@ -4,6 +4,9 @@
 #include <set>
 
 #include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/sequence_relaxation.h"
+
+#include <map>
 
 using namespace meshseq;
 
@@ -98,4 +101,28 @@ TEST_CASE("Steps of the wrong length are refused", "[segmenter]") {
   const TriangleMesh m = strip(2, 2);
   Segmenter seg(m, params());
   CHECK_THROWS_AS(seg.add_step(std::vector<Eigen::Vector3d>(3), std::vector<Eigen::Vector3d>(3)), std::invalid_argument);
+}
+
+TEST_CASE("Sequence relaxation moves a misplaced boundary column back", "[relaxation]") {
+  const TriangleMesh m = strip(10, 2);
+  // Truth: x <= 5 still, x > 5 turns about the line x = 5 a little more every frame.
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() > 4.0 ? 1 : 0;  // column x = 5 misplaced
+  std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}};
+  SequenceRelaxation relax(Adjacency(m.V.size(), m.F), labels, kinds, m.V);
+  std::vector<std::vector<Eigen::Vector3d>> frames;
+  for (int f = 1; f <= 4; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.15 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X)
+      if (x.x() > 5.0) {
+        const Eigen::Vector3d c(5, x.y(), 0);
+        x = R * (x - c) + c;
+      }
+    frames.push_back(X);
+  }
+  for (const auto& X : frames) relax.fit(X);
+  for (const auto& X : frames) relax.score(X);
+  CHECK(relax.end_round() == 3);  // the three vertices of column x = 5
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(relax.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
 }

@@ -59,6 +59,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"t_transf\": " << num(p.t_transf) << ",\n    \"t_transf_fraction\": " << num(p.t_transf / d) << ",\n";
   o << "    \"error\": " << json_string(to_string(p.error)) << ",\n";
   o << "    \"neighbours\": " << p.neighbours << ",\n    \"min_cluster\": " << num(p.min_cluster) << ",\n";
+  o << "    \"relax_rounds\": " << p.relax_rounds << ",\n";
   o << "    \"min_cluster_vertices\": "
     << static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(seg.adjacency().size()))) << ",\n";
   const Thresholds& t = r.thresholds;

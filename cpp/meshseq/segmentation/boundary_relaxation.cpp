@@ -7,12 +7,9 @@
 
 namespace meshseq {
 
-namespace {
-
-// Pieces of a slot cut off from its largest part rejoin their most connected neighbour.
-void reconnect(const Adjacency& adj, const StepPoints& P, std::vector<int>& label, const std::vector<ClusterKind>& kinds,
-               const std::vector<int>& slots, double t_static) {
-  for (int s : slots) {
+void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<int>& clusters,
+               const std::function<bool(int, const std::vector<int>&)>& allowed) {
+  for (int s : clusters) {
     std::vector<int> members;
     for (std::size_t v = 0; v < label.size(); ++v)
       if (label[v] == s) members.push_back(static_cast<int>(v));
@@ -23,12 +20,10 @@ void reconnect(const Adjacency& adj, const StepPoints& P, std::vector<int>& labe
       if (comps[k].size() > comps[big].size()) big = k;
     for (std::size_t k = 0; k < comps.size(); ++k) {
       if (k == big) continue;
-      bool still = true;
-      for (int v : comps[k]) still = still && (P.Y[v] - P.X[v]).norm() < t_static;
       std::map<int, int> shared;
       for (int v : comps[k])
         for (int u : adj.neighbours(v))
-          if (label[u] >= 0 && label[u] != s && (still || kinds[label[u]] != ClusterKind::static_)) ++shared[label[u]];
+          if (label[u] >= 0 && label[u] != s && allowed(label[u], comps[k])) ++shared[label[u]];
       if (shared.empty()) continue;
       const int to = std::max_element(shared.begin(), shared.end(),
                                       [](const auto& a, const auto& b) { return a.second < b.second; })
@@ -38,7 +33,6 @@ void reconnect(const Adjacency& adj, const StepPoints& P, std::vector<int>& labe
   }
 }
 
-}  // namespace
 
 std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vector<int>& label,
                              const std::vector<ClusterKind>& kinds, const std::vector<char>& active, double t_static,
@@ -83,7 +77,14 @@ std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vec
   std::vector<int> changed;
   for (std::size_t s = 0; s < slots; ++s)
     if (touched_slot[s]) changed.push_back(static_cast<int>(s));
-  if (!changed.empty()) reconnect(adj, P, label, kinds, changed, t_static);
+  // A static cluster takes a cut-off piece only if the piece is still.
+  const auto allowed = [&](int target, const std::vector<int>& piece) {
+    if (kinds[target] != ClusterKind::static_) return true;
+    for (int v : piece)
+      if ((P.Y[v] - P.X[v]).norm() >= t_static) return false;
+    return true;
+  };
+  if (!changed.empty()) reconnect(adj, label, changed, allowed);
   return moved_total;
 }
 

@@ -14,6 +14,7 @@
 // edges with, so clusters stay connected. Static clusters keep the identity motion and
 // take only vertices that move less than t_static.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "meshseq/segmentation/adjacency.h"
@@ -24,5 +25,10 @@ namespace meshseq {
 std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vector<int>& label,
                              const std::vector<ClusterKind>& kinds, const std::vector<char>& active, double t_static,
                              int rounds = 4);
+
+// Pieces of each cluster in `clusters` cut off from its largest part rejoin the neighbouring
+// cluster they share most edges with, among those allowed(cluster, piece) accepts.
+void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<int>& clusters,
+               const std::function<bool(int, const std::vector<int>&)>& allowed);
 
 }  // namespace meshseq

@@ -1,5 +1,6 @@
 // Params: every option of the segmentation, one name from the command line
-// (--t-static, --t-transf, --error, --neighbours, --min-cluster) to this struct.
+// (--t-static, --t-transf, --error, --neighbours, --min-cluster,
+// --relax-rounds) to this struct.
 //
 // t_static     a vertex is static when its displacement norm is below it (input units)
 // t_transf     largest residual tolerated for a point of a rigid or stretched cluster
@@ -9,6 +10,8 @@
 // neighbours   n of the extended cluster: the n nearest outside vertices (paper: 3)
 // min_cluster  clusters under this fraction of the vertices are merged into the
 //              neighbour whose motion fits them best (paper: 3 %)
+// relax_rounds rounds of SequenceRelaxation after the last step (two passes over the frames
+//              each; 0: the paper's per-step boundaries unchanged)
 // The command line takes t_static and t_transf as fractions of frame 0's bounding-box
 // diagonal and resolves them; this struct always holds input units.
 #pragma once
@@ -22,6 +25,7 @@ struct Params {
   ErrorType error = ErrorType::difference;
   int neighbours = 3;
   double min_cluster = 0.03;
+  int relax_rounds = 2;
 };
 
 }  // namespace meshseq

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "meshseq/segmentation/boundary_relaxation.h"
@@ -316,6 +317,20 @@ bool Segmenter::relax(const StepPoints& P, std::vector<char>& touched) {
   live_ = std::move(kept);
   touched = std::move(kept_touched);
   return true;
+}
+
+void Segmenter::adopt_labels(const std::vector<int>& labels) {
+  if (labels.size() != adj_.size()) throw std::invalid_argument("adopt_labels: one label per frame-0 vertex");
+  std::map<int, std::vector<int>> members;
+  for (std::size_t v = 0; v < labels.size(); ++v) members[labels[v]].push_back(static_cast<int>(v));
+  for (auto& c : live_) {
+    auto it = members.find(c.id);
+    c.members = it == members.end() ? std::vector<int>{} : std::move(it->second);
+    records_[c.id].size = c.members.size();
+    records_[c.id].alive = !c.members.empty();
+  }
+  live_.erase(std::remove_if(live_.begin(), live_.end(), [](const Live& c) { return c.members.empty(); }), live_.end());
+  for (auto v : mesh_.vertices()) cluster_[v] = labels[v.idx()];
 }
 
 std::vector<int> Segmenter::labels() const {

@@ -62,6 +62,9 @@ class Segmenter {
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
 
   int steps() const { return step_; }
+  // Replace the final labels (after SequenceRelaxation): cluster sizes follow; a cluster left
+  // with no vertex is no longer final.
+  void adopt_labels(const std::vector<int>& labels);
   std::vector<int> labels() const;
   const std::vector<ClusterRecord>& clusters() const { return records_; }
   const std::vector<Event>& events() const { return events_; }

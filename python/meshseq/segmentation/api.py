@@ -114,9 +114,41 @@ def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
     bar.close()
 
 
+def _positions(src: FrameSource, store, n0: int):
+    """Positions at frames 1 .. N-1 of the frame-0 vertices (tracked for a registered sequence)."""
+    from ..tracking import tracks
+
+    if store is None:
+        for k in range(1, len(src)):
+            yield src.mesh(k)[0]
+        return
+    for k, track in enumerate(tracks(store, n0)):
+        if k > 0:
+            yield src.mesh(k)[0][track]
+
+
+def _relax(seg, src: FrameSource, store, V0: np.ndarray, rounds: int, progress: bool) -> None:
+    """Boundaries moved to where the whole sequence puts them (SequenceRelaxation)."""
+    if rounds <= 0:
+        return
+    relax = _core.SequenceRelaxation(seg, V0)
+    bar = Progress("boundaries", 2 * rounds, progress)
+    for _ in range(rounds):
+        for X in _positions(src, store, len(V0)):
+            relax.fit(X)
+        bar.step()
+        for X in _positions(src, store, len(V0)):
+            relax.score(X)
+        bar.step()
+        if relax.end_round() == 0:
+            break
+    bar.close()
+    seg.adopt_labels(relax.labels().astype(np.int32))
+
+
 def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: Optional[float] = None,
             absolute: bool = False, error: Optional[str] = None, neighbours: int = 3,
-            min_cluster: float = 0.03, matching: str = "auto", match_options=None,
+            min_cluster: float = 0.03, relax_rounds: Optional[int] = None, matching: str = "auto", match_options=None,
             progress: bool = False) -> Segmentation:
     """Segment a mesh sequence into static, stretched and rigid clusters.
 
@@ -129,6 +161,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  dynamic mesh, "average" for a registered sequence (the paper's advice, 5.2).
     neighbours   n of the extended cluster (paper: 3).
     min_cluster  clusters below this fraction of the vertices are merged (paper: 0.03).
+    relax_rounds rounds of boundary relaxation over the whole sequence after the last step
+                 (two passes over the frames each; 0 keeps the per-step boundaries); None: 2
+                 for a dynamic mesh, 0 for a registered sequence, whose tracked positions drift
+                 across boundaries over the frames (docs/method.md).
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -150,6 +186,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         raise ValueError("neighbours must be >= 0")
     if not 0 <= min_cluster < 1:
         raise ValueError("min_cluster must be in [0, 1)")
+    if relax_rounds is not None and relax_rounds < 0:
+        raise ValueError("relax_rounds must be >= 0")
     for name, v in (("t_static", t_static), ("t_transf", t_transf)):
         if v is not None and not (np.isfinite(v) and v >= 0):
             raise ValueError(f"{name} must be a non-negative number")
@@ -181,6 +219,9 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     error_derived = error is None
     if error is None:
         error = "difference" if mode == "identity" else "average"
+    relax_derived = relax_rounds is None
+    if relax_rounds is None:
+        relax_rounds = 2 if mode == "identity" else 0
 
     def steps(label):
         return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
@@ -198,9 +239,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         params = _core.Params()
         params.t_static, params.t_transf = ts, tt
         params.error, params.neighbours, params.min_cluster = error, int(neighbours), float(min_cluster)
+        params.relax_rounds = int(relax_rounds)
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
+        _relax(seg, src, store, V0, params.relax_rounds, progress)
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
@@ -224,9 +267,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                 "remapping": remap, "saved": store.path if saved else None})
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra)))
-        doc["parameters"]["derived"]["error"] = (f"{error}: the paper's advice for a "
-                                                 f"{'dynamic mesh' if mode == 'identity' else 'registered sequence'}"
-                                                 if error_derived else None)
+        kind = "dynamic mesh" if mode == "identity" else "registered sequence"
+        doc["parameters"]["derived"]["error"] = f"{error}: the paper's advice for a {kind}" if error_derived else None
+        doc["parameters"]["derived"]["relax_rounds"] = (
+            f"{relax_rounds} for a {kind}" + ("" if mode == "identity" else ": tracked positions drift across boundaries")
+            if relax_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
     finally:
         if tmp is not None:

@@ -1,0 +1,114 @@
+#include "meshseq/segmentation/sequence_relaxation.h"
+
+#include <algorithm>
+
+#include "meshseq/segmentation/boundary_relaxation.h"
+
+namespace meshseq {
+
+SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> labels,
+                                       std::map<int, ClusterKind> kind_of, const std::vector<Eigen::Vector3d>& X0,
+                                       int band)
+    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), band_(band) {
+  centre_.setZero();
+  for (const auto& x : X0) centre_ += x;
+  if (!X0.empty()) centre_ /= static_cast<double>(X0.size());
+  X0_.reserve(X0.size());
+  for (const auto& x : X0) X0_.push_back(centred(x));
+  prepare_band();
+}
+
+// The vertices within band_ rings of a boundary, each with the clusters within band_ rings.
+void SequenceRelaxation::prepare_band() {
+  const std::size_t n = labels_.size();
+  std::vector<std::vector<int>> near(n);
+  for (std::size_t v = 0; v < n; ++v) near[v] = {labels_[v]};
+  for (int r = 0; r < band_; ++r) {
+    std::vector<std::vector<int>> next = near;
+    for (std::size_t v = 0; v < n; ++v)
+      for (int u : adj_.neighbours(static_cast<int>(v))) next[v].insert(next[v].end(), near[u].begin(), near[u].end());
+    for (auto& s : next) {
+      std::sort(s.begin(), s.end());
+      s.erase(std::unique(s.begin(), s.end()), s.end());
+    }
+    near.swap(next);
+  }
+  band_vertices_.clear();
+  costs_.clear();
+  for (std::size_t v = 0; v < n; ++v) {
+    if (near[v].size() < 2) continue;
+    band_vertices_.push_back(static_cast<int>(v));
+    std::vector<std::pair<int, double>> c;
+    for (int l : near[v]) c.emplace_back(l, 0.0);
+    costs_.push_back(std::move(c));
+  }
+  motions_.clear();
+  scored_ = 0;
+}
+
+void SequenceRelaxation::fit(const std::vector<Eigen::Vector3d>& Xf) {
+  std::map<int, FitSums> sums;
+  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(X0_[v], centred(Xf[v]));
+  std::map<int, Motion> m;
+  for (const auto& [id, S] : sums) {
+    const auto k = kind_of_.find(id);
+    m[id] = fit_motion(k == kind_of_.end() ? ClusterKind::rigid : k->second, S);
+  }
+  motions_.push_back(std::move(m));
+}
+
+void SequenceRelaxation::score(const std::vector<Eigen::Vector3d>& Xf) {
+  const auto& m = motions_.at(scored_++);
+  for (std::size_t k = 0; k < band_vertices_.size(); ++k) {
+    const int v = band_vertices_[k];
+    const Eigen::Vector3d y = centred(Xf[v]);
+    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(X0_[v]) - y).squaredNorm();
+  }
+}
+
+std::size_t SequenceRelaxation::end_round() {
+  std::vector<int> slot(labels_.size(), -1);
+  for (std::size_t k = 0; k < band_vertices_.size(); ++k) slot[band_vertices_[k]] = static_cast<int>(k);
+  auto cost = [&](int v, int id) {
+    for (const auto& [l, c] : costs_[slot[v]])
+      if (l == id) return c;
+    return -1.0;
+  };
+  const std::vector<int> before = labels_;
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int v : band_vertices_) {
+      const double own = cost(v, labels_[v]);
+      int best = labels_[v];
+      double best_c = own;
+      for (int u : adj_.neighbours(v)) {
+        const int l = labels_[u];
+        if (l == best) continue;
+        const double c = cost(v, l);
+        if (c >= 0.0 && c < best_c - 1e-9 * own) {
+          best = l;
+          best_c = c;
+        }
+      }
+      if (best != labels_[v]) {
+        labels_[v] = best;
+        moved = true;
+      }
+    }
+  }
+  std::vector<int> changed;
+  for (std::size_t v = 0; v < labels_.size(); ++v)
+    if (labels_[v] != before[v]) {
+      changed.push_back(labels_[v]);
+      changed.push_back(before[v]);
+    }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  if (!changed.empty()) reconnect(adj_, labels_, changed, [](int, const std::vector<int>&) { return true; });
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < labels_.size(); ++v) count += labels_[v] != before[v];
+  prepare_band();
+  return count;
+}
+
+}  // namespace meshseq

@@ -1,0 +1,54 @@
+// SequenceRelaxation: after the last step, the boundaries of the final clusters move to where
+// the whole sequence puts them.
+//
+// Per step, a vertex near a joint moves so little that either side explains it (paper 5.2,
+// Fig. 9: boundaries "around, a little bit after or before" the joint). Over the sequence the
+// motions of the two sides drift apart, so the motion of each cluster from frame 0 to every
+// frame f (by its kind's model: identity, rigid or uniaxial stretch) tells them apart.
+//
+// Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
+//               kind_of (cluster id -> kind), X0 (frame-0 positions).
+// A round is two passes over frames 1 .. N-1, in the same order:
+//   fit(Xf)    accumulates every cluster's sums frame 0 -> f and fits its motion;
+//   score(Xf)  adds, for every vertex within `band` rings of a boundary, its squared residual
+//              under the motion of every cluster within `band` rings of it;
+//   end_round()  reassigns in memory: a vertex takes an adjacent cluster whose total is lower
+//              than its own by more than 1e-9 of it, repeatedly, while anything moves; pieces
+//              cut off from their cluster rejoin the neighbour they share most edges with.
+//              Returns the number of vertices that changed cluster.
+// Xf are the positions at frame f of the frame-0 vertices (tracked positions for a registered
+// sequence). Memory: one motion per cluster and frame, and the band's scores.
+#pragma once
+#include <map>
+#include <vector>
+
+#include "meshseq/segmentation/adjacency.h"
+#include "meshseq/segmentation/cluster_kind.h"
+
+namespace meshseq {
+
+class SequenceRelaxation {
+ public:
+  SequenceRelaxation(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
+                     const std::vector<Eigen::Vector3d>& X0, int band = 3);
+  void fit(const std::vector<Eigen::Vector3d>& Xf);
+  void score(const std::vector<Eigen::Vector3d>& Xf);
+  std::size_t end_round();
+  const std::vector<int>& labels() const { return labels_; }
+
+ private:
+  Eigen::Vector3d centred(const Eigen::Vector3d& x) const { return x - centre_; }
+  Adjacency adj_;  // a copy: the relaxation may outlive the caller's
+  std::vector<int> labels_;
+  std::map<int, ClusterKind> kind_of_;
+  std::vector<Eigen::Vector3d> X0_;
+  Eigen::Vector3d centre_;
+  int band_;
+  std::vector<std::map<int, Motion>> motions_;  // per frame, per cluster
+  std::size_t scored_ = 0;                       // frames scored this round
+  std::vector<int> band_vertices_;
+  std::vector<std::vector<std::pair<int, double>>> costs_;  // per band vertex: (cluster, total)
+  void prepare_band();
+};
+
+}  // namespace meshseq
