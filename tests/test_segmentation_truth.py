@@ -24,14 +24,13 @@ def test_clean_sequence_matches_truth(clean_sequence):
 
 
 def test_noisy_sequences_agree_with_truth():
-    """Noise of 0.1 % of the diagonal, four draws: each ARI >= 0.85, their mean >= 0.90."""
+    """Noise of 0.1 % of the diagonal, four draws: every ARI >= 0.90."""
     scores = []
     for seed in range(4):
         seq = synthetic.articulated_tube(frames=12, vertices=4000, seed=seed, **NOISY)
         result = meshseq.segment(seq.frames)
         scores.append(meshseq.adjusted_rand_index(result.labels[0], seq.parts))
-    assert min(scores) >= 0.85, scores
-    assert np.mean(scores) >= 0.90, scores
+    assert min(scores) >= 0.90, scores
 
 
 @pytest.mark.parametrize("noisy", [False, True])
