@@ -72,6 +72,16 @@ py::array_t<double> from_vector(const Eigen::Vector3d& v) {
   return a;
 }
 
+// A method taking one (n, 3) array, run without the GIL.
+template <class T>
+auto points_method(void (T::*method)(const std::vector<Eigen::Vector3d>&)) {
+  return [method](T& self, const F64& X) {
+    const auto x = to_points(X, "X");
+    py::gil_scoped_release nogil;
+    (self.*method)(x);
+  };
+}
+
 FitSums sums_of_arrays(const F64& X, const F64& Y) {
   const auto x = to_points(X, "X"), y = to_points(Y, "Y");
   if (x.size() != y.size()) throw std::invalid_argument("X and Y must have the same length");
@@ -294,22 +304,8 @@ PYBIND11_MODULE(_core, mod) {
            }),
            py::arg("segmenter"), py::arg("X0"), py::keep_alive<1, 2>(),
            "Boundary relaxation of a finished Segmenter's clusters over the whole sequence.")
-      .def(
-          "fit",
-          [](SequenceRelaxation& r, const F64& X) {
-            const auto x = to_points(X, "X");
-            py::gil_scoped_release nogil;
-            r.fit(x);
-          },
-          py::arg("X"))
-      .def(
-          "score",
-          [](SequenceRelaxation& r, const F64& X) {
-            const auto x = to_points(X, "X");
-            py::gil_scoped_release nogil;
-            r.score(x);
-          },
-          py::arg("X"))
+      .def("fit", points_method(&SequenceRelaxation::fit), py::arg("X"))
+      .def("score", points_method(&SequenceRelaxation::score), py::arg("X"))
       .def("end_round", &SequenceRelaxation::end_round)
       .def("labels", [](const SequenceRelaxation& r) { return py::array_t<int>(r.labels().size(), r.labels().data()); });
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "meshes.h"
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/io/npy.h"
 #include "meshseq/matching/decimate.h"
@@ -20,18 +21,7 @@ TriangleMesh square() {
   m.F = {{0, 1, 2}, {0, 2, 3}};
   return m;
 }
-TriangleMesh grid(int n) {
-  TriangleMesh m;
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) m.V.emplace_back(i, j, 0.0);
-  auto id = [&](int i, int j) { return i * (n + 1) + j; };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
+TriangleMesh grid(int n) { return test::grid(n, n); }
 }  // namespace
 
 TEST_CASE("Closest points on a square", "[projection]") {

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "meshes.h"
 #include "meshseq/segmentation/segmenter.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
 
@@ -11,19 +12,7 @@
 using namespace meshseq;
 
 namespace {
-// A strip of nx by ny unit squares in the plane z = 0, two triangles each.
-TriangleMesh strip(int nx, int ny) {
-  TriangleMesh m;
-  for (int i = 0; i <= nx; ++i)
-    for (int j = 0; j <= ny; ++j) m.V.emplace_back(i, j, 0.0);
-  auto id = [&](int i, int j) { return i * (ny + 1) + j; };
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j) {
-      m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
+TriangleMesh strip(int nx, int ny) { return test::grid(nx, ny); }
 Params params() {
   Params p;
   p.t_static = 1e-6;
