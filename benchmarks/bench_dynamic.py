@@ -26,7 +26,9 @@ sys.path.insert(0, os.path.dirname(__file__))
 import meshseq  # noqa: E402
 from common import data_dir, peak_rss_mb, reposing_errors, timed  # noqa: E402
 from meshseq import _core, synthetic  # noqa: E402
+from meshseq.io.frames import FrameSource  # noqa: E402
 from meshseq.output.writer import save_segmentation  # noqa: E402
+from meshseq.segmentation.api import relax_over_sequence  # noqa: E402
 
 
 def segment_arrays(frames, F, thresholds=None):
@@ -46,16 +48,9 @@ def segment_arrays(frames, F, thresholds=None):
     with timed(times, "segment"):
         for k in range(len(frames) - 1):
             seg.add_step(frames[k], D[k])
+    src = FrameSource([(X, F) for X in frames])
     with timed(times, "relax"):
-        relax = _core.SequenceRelaxation(seg, V0)
-        for _ in range(p.relax_rounds):
-            for X in frames[1:]:
-                relax.fit(X)
-            for X in frames[1:]:
-                relax.score(X)
-            if relax.end_round() == 0:
-                break
-        seg.adopt_labels(relax.labels().astype(np.int32))
+        relax_over_sequence(seg, src, None, V0, p.relax_rounds)
     return seg, times, thresholds
 
 

@@ -120,7 +120,8 @@ def main():
         return
     r = run(PAIR, horse)
     print(f"pair horse 01 ({r['vertices'][0]}) -> 02 decimated ({r['vertices'][1]}): meshseq CPD + projection "
-          f"{r['time']:.2f} s wall (first call in a fresh process; {r['warm']:.2f} s once warm), peak RSS {r['rss']:.0f} MB, error mean {r['mean']:.3%} max {r['max']:.3%} "
+          f"{r['time']:.2f} s wall (first call in a fresh process; {r['warm']:.2f} s once warm), "
+          f"peak RSS {r['rss']:.0f} MB, error mean {r['mean']:.3%} max {r['max']:.3%} "
           f"of the diagonal ({r['quality']['iterations']} iterations)")
     if not args.skip_pycpd:
         try:

@@ -14,18 +14,16 @@ from .matching.store import MatchDir
 
 
 def track_steps(src: FrameSource, store: MatchDir):
-    V, _ = src.mesh(0)
-    track = np.arange(len(V))
-    for i in range(len(store)):
-        if i > 0:
-            V, _ = src.mesh(i)
+    n0 = store.doc["vertex_counts"][0]
+    for i, track in enumerate(tracks(store, n0)):
+        if i == len(store):
+            yield None, None, track  # the tracking into the last frame
+            return
+        V, _ = src.mesh(i)
         if len(V) != store.doc["vertex_counts"][i]:
             raise ValueError(f"{src.name(i)}: has {len(V)} vertices, the matching expects "
                              f"{store.doc['vertex_counts'][i]}")
-        D = store.displacement(i)
-        yield V[track], D[track], track
-        track = store.map(i)[track]
-    yield None, None, track  # the tracking into the last frame
+        yield V[track], store.displacement(i)[track], track
 
 
 def tracks(store: MatchDir, n0: int):

@@ -41,6 +41,15 @@ int Segmenter::new_record(ClusterKind kind, int parent, std::size_t size) {
   return r.id;
 }
 
+// A cluster ends at this step: one that existed before lived until the previous step; one
+// made at this step never lived through one and is dropped (size 0).
+void Segmenter::end_record(int id) {
+  ClusterRecord& r = records_[id];
+  r.alive = false;
+  if (r.first_frame == step_) r.size = 0;
+  else r.last_frame = step_ - 1;
+}
+
 bool Segmenter::holds(const Live& c, const StepPoints& P) const {
   switch (c.kind) {
     case ClusterKind::static_:
@@ -139,10 +148,7 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
     }
     if (keep >= 0 && pieces[keep].kind != c.kind)
       events_.push_back(Event{Event::Type::kind_change, step_, c.id, -1, pieces[keep].kind, c.kind});
-    if (keep < 0) {
-      records_[c.id].last_frame = step_ - 1;
-      records_[c.id].alive = false;
-    }
+    if (keep < 0) end_record(c.id);
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const int id = static_cast<int>(k) == keep ? c.id : new_record(pieces[k].kind, c.id, pieces[k].members.size());
       next.push_back(Live{id, pieces[k].kind, std::move(pieces[k].members), c.motion});
@@ -213,14 +219,7 @@ void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
     std::sort(tn.begin(), tn.end());
     tn.erase(std::unique(tn.begin(), tn.end()), tn.end());
     nb[small].clear();
-    // A cluster that existed before this step and is absorbed ends here.
-    if (records_[S.id].first_frame < step_) {
-      records_[S.id].last_frame = step_ - 1;
-      records_[S.id].alive = false;
-    } else {
-      records_[S.id].alive = false;
-      records_[S.id].size = 0;  // never lived past its making: dropped below
-    }
+    end_record(S.id);
   }
   std::vector<Live> kept;
   std::vector<char> kept_touched;
@@ -309,9 +308,7 @@ bool Segmenter::relax(const StepPoints& P, std::vector<char>& touched) {
       kept.push_back(std::move(c));
       kept_touched.push_back(touched[s]);
     } else {
-      records_[c.id].alive = false;
-      if (records_[c.id].first_frame == step_) records_[c.id].size = 0;
-      else records_[c.id].last_frame = step_ - 1;
+      end_record(c.id);
     }
   }
   live_ = std::move(kept);

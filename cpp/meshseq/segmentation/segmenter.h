@@ -83,6 +83,7 @@ class Segmenter {
   bool holds(const Live& c, const StepPoints& P) const;
   bool whole_kind(const Live& c, const StepPoints& P, ClusterKind& kind) const;
   int new_record(ClusterKind kind, int parent, std::size_t size);
+  void end_record(int id);
   void refine(const StepPoints& P, std::vector<char>& touched);
   void merge_small(const StepPoints& P, std::vector<char>& touched);
   bool relax(const StepPoints& P, std::vector<char>& touched);

@@ -116,19 +116,21 @@ def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
 
 def _positions(src: FrameSource, store, n0: int):
     """Positions at frames 1 .. N-1 of the frame-0 vertices (tracked for a registered sequence)."""
-    from ..tracking import tracks
-
     if store is None:
         for k in range(1, len(src)):
             yield src.mesh(k)[0]
         return
+    from ..tracking import tracks
+
     for k, track in enumerate(tracks(store, n0)):
         if k > 0:
             yield src.mesh(k)[0][track]
 
 
-def _relax(seg, src: FrameSource, store, V0: np.ndarray, rounds: int, progress: bool) -> None:
-    """Boundaries moved to where the whole sequence puts them (SequenceRelaxation)."""
+def relax_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, rounds: int, progress: bool = False) -> None:
+    """Boundaries of a finished Segmenter moved to where the whole sequence puts them
+    (SequenceRelaxation), `rounds` rounds of two passes over the frames; store is the
+    MatchDir of a registered sequence, None for a dynamic mesh."""
     if rounds <= 0:
         return
     relax = _core.SequenceRelaxation(seg, V0)
@@ -243,7 +245,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        _relax(seg, src, store, V0, params.relax_rounds, progress)
+        relax_over_sequence(seg, src, store, V0, params.relax_rounds, progress)
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
