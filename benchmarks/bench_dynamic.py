@@ -28,7 +28,7 @@ from common import data_dir, peak_rss_mb, reposing_errors, timed  # noqa: E402
 from meshseq import _core, synthetic  # noqa: E402
 from meshseq.io.frames import FrameSource  # noqa: E402
 from meshseq.output.writer import save_segmentation  # noqa: E402
-from meshseq.segmentation.api import relax_over_sequence  # noqa: E402
+from meshseq.segmentation.api import finish_over_sequence  # noqa: E402
 
 
 def segment_arrays(frames, F, thresholds=None):
@@ -50,7 +50,7 @@ def segment_arrays(frames, F, thresholds=None):
             seg.add_step(frames[k], D[k])
     src = FrameSource([(X, F) for X in frames])
     with timed(times, "relax"):
-        relax_over_sequence(seg, src, None, V0, p.relax_rounds)
+        finish_over_sequence(seg, src, None, V0)
     return seg, times, thresholds
 
 

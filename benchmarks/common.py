@@ -45,11 +45,12 @@ def reposing_errors(frames: list[np.ndarray], labels: np.ndarray, diag: float) -
     direct:      one rigid transform per cluster and frame, fitted from frame 0 to frame f
                  (what Dem Bones with one bone per vertex computes);
     accumulated: the per-step rigid fits of each cluster composed from frame 0 on.
+    Over every frame, frame 0 included (re-posed exactly), as Dem Bones' figure is counted.
     """
     V0 = frames[0]
     ids = np.unique(labels)
     sse_d = sse_a = 0.0
-    count = 0
+    count = len(V0)  # frame 0
     Z = V0.copy()
     for f in range(1, len(frames)):
         rec_d = np.empty_like(V0)

@@ -60,6 +60,13 @@ def test_json_document(demo_out):
                 assert "stretch" in m
     assert {"static", "stretched", "rigid"} <= kinds
     assert set(doc["final_clusters"]) <= {c["id"] for c in doc["clusters"]}
+    # The demo's parts are rigid: no whole-sequence split pays, and the document says so.
+    assert p["splits"] == -1 and p["derived"]["splits"] and doc["splits"] == []
+    final = [c for c in doc["clusters"] if c["final"]]
+    for c in final:
+        # Motions refitted to the final clusters: one a step from the cluster's first moving step on.
+        frames = [m["frame"] for m in c["motions"]]
+        assert frames == sorted(frames) and len(set(frames)) == len(frames)
 
 
 def test_labels_and_frames_agree(demo_out):

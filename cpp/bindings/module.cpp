@@ -15,7 +15,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
-#include "meshseq/segmentation/sequence_relaxation.h"
+#include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
 namespace py = pybind11;
@@ -270,7 +270,8 @@ PYBIND11_MODULE(_core, mod) {
           [](Params& p, const std::string& e) { p.error = parse_error_type(e); })
       .def_readwrite("neighbours", &Params::neighbours)
       .def_readwrite("min_cluster", &Params::min_cluster)
-      .def_readwrite("relax_rounds", &Params::relax_rounds);
+      .def_readwrite("relax_rounds", &Params::relax_rounds)
+      .def_readwrite("splits", &Params::splits);
 
   py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
       .def(py::init([](const F64& V, const I32& F) { return new ThresholdEstimator(to_mesh(V, F)); }),
@@ -296,18 +297,28 @@ PYBIND11_MODULE(_core, mod) {
         return d;
       });
 
-  py::class_<SequenceRelaxation>(mod, "SequenceRelaxation")
-      .def(py::init([](const Segmenter& seg, const F64& X0) {
-             std::map<int, ClusterKind> kinds;
-             for (const auto& r : seg.clusters()) kinds[r.id] = r.kind;
-             return new SequenceRelaxation(seg.adjacency(), seg.labels(), kinds, to_points(X0, "X0"));
-           }),
-           py::arg("segmenter"), py::arg("X0"), py::keep_alive<1, 2>(),
-           "Boundary relaxation of a finished Segmenter's clusters over the whole sequence.")
-      .def("fit", points_method(&SequenceRelaxation::fit), py::arg("X"))
-      .def("score", points_method(&SequenceRelaxation::score), py::arg("X"))
-      .def("end_round", &SequenceRelaxation::end_round)
-      .def("labels", [](const SequenceRelaxation& r) { return py::array_t<int>(r.labels().size(), r.labels().data()); });
+  mod.def(
+      "finish_over_sequence",
+      [](Segmenter& seg, const F64& X0, const py::function& positions, const py::function& steps,
+         const py::object& progress) {
+        const PositionsPass pos = [&](const PointsUse& use) {
+          for (const auto& X : positions()) use(to_points(X.cast<F64>(), "X"));
+        };
+        const StepsPass st = [&](const StepUse& use) {
+          for (const auto& XD : steps()) {
+            const auto t = XD.cast<py::tuple>();
+            use(to_points(t[0].cast<F64>(), "X"), to_points(t[1].cast<F64>(), "D"));
+          }
+        };
+        PassProgress pr;
+        if (!progress.is_none()) pr = [&](const std::string& stage, int pass) { progress(stage, pass); };
+        return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr).size();
+      },
+      py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
+      "After the last step: boundary relaxation and exchanges of parts over the whole sequence, then\n"
+      "motions refitted (meshseq/segmentation/whole_sequence.h). positions() iterates the (n,3)\n"
+      "positions of the frame-0 vertices at frames 1..N-1; steps() the (X, D) of every step, as\n"
+      "add_step took them; progress(stage, pass) is called after each pass. Returns the exchanges made.");
 
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),
@@ -322,6 +333,7 @@ PYBIND11_MODULE(_core, mod) {
           py::arg("X"), py::arg("D"),
           "Step i: X (n,3) positions at frame i of the frame-0 vertices, D (n,3) their displacements.")
       .def_property_readonly("steps", &Segmenter::steps)
+      .def_property_readonly("params", &Segmenter::params)
       .def(
           "adopt_labels",
           [](Segmenter& s, const I32& labels) { s.adopt_labels(std::vector<int>(labels.data(), labels.data() + labels.size())); },

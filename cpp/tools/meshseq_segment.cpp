@@ -32,7 +32,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
-#include "meshseq/segmentation/sequence_relaxation.h"
+#include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
 using namespace meshseq;
@@ -49,13 +49,14 @@ struct Options {
   int neighbours = 3;
   double min_cluster = 0.03;
   std::optional<int> relax_rounds;  // default: 2 for a dynamic mesh, 0 with a matching (tracking drifts)
+  std::optional<int> splits;         // default: -1 (until none pays) for a dynamic mesh, 0 with a matching
   bool quiet = false;
 };
 
 const char* kUsage =
     "usage: meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]\n"
     "                       [--error average|max|difference] [--neighbours N] [--min-cluster F]\n"
-    "                       [--relax-rounds N] [--matching MATCHDIR] [--quiet]\n";
+    "                       [--relax-rounds N] [--splits N] [--matching MATCHDIR] [--quiet]\n";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "meshseq-segment: " << what << "\n" << kUsage;
@@ -100,6 +101,8 @@ Options parse(int argc, char** argv) {
       o.min_cluster = number(a, value());
     } else if (a == "--relax-rounds") {
       o.relax_rounds = static_cast<int>(number(a, value()));
+    } else if (a == "--splits") {
+      o.splits = static_cast<int>(number(a, value()));
     } else if (a == "--matching") {
       o.matching = value();
     } else if (a == "--quiet" || a == "-q") {
@@ -116,6 +119,7 @@ Options parse(int argc, char** argv) {
   if (o.t_transf && *o.t_transf <= 0) usage_error("--t-transf must be > 0");
   if (o.neighbours < 0) usage_error("--neighbours must be >= 0");
   if (o.relax_rounds && *o.relax_rounds < 0) usage_error("--relax-rounds must be >= 0");
+  if (o.splits && *o.splits < -1) usage_error("--splits must be >= -1");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
@@ -217,6 +221,7 @@ int main(int argc, char** argv) {
     p.neighbours = o.neighbours;
     p.min_cluster = o.min_cluster;
     p.relax_rounds = o.relax_rounds ? *o.relax_rounds : matched ? 0 : 2;
+    p.splits = o.splits ? *o.splits : matched ? 0 : -1;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.
     auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
@@ -254,13 +259,10 @@ int main(int argc, char** argv) {
           progress(po, "segmenting", i + 1, steps);
         },
         matched ? &tracks : nullptr);
-    if (p.relax_rounds > 0) {
-      // Boundaries moved to where the whole sequence puts them: positions of the frame-0
-      // vertices at frames 1 .. N-1, read again (through the tracking when matched).
-      std::map<int, ClusterKind> kinds;
-      for (const auto& r : seg.clusters()) kinds[r.id] = r.kind;
-      SequenceRelaxation relax(seg.adjacency(), seg.labels(), kinds, f0.V);
-      auto positions = [&](auto&& use) {
+    if (p.relax_rounds > 0 || p.splits != 0) {
+      // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1, read
+      // again at each pass (through the tracking when matched), and the steps for the refit.
+      const PositionsPass positions = [&](const PointsUse& use) {
         for (std::size_t k = 1; k < files.size(); ++k) {
           const TriangleMesh m = matched ? read_mesh(files[k]) : frame(files, k, f0);
           if (!matched) {
@@ -272,13 +274,15 @@ int main(int argc, char** argv) {
           use(X);
         }
       };
-      for (int r = 0; r < p.relax_rounds; ++r) {
-        positions([&](const std::vector<Eigen::Vector3d>& X) { relax.fit(X); });
-        positions([&](const std::vector<Eigen::Vector3d>& X) { relax.score(X); });
-        progress(po, "boundaries", static_cast<std::size_t>(r + 1), static_cast<std::size_t>(p.relax_rounds));
-        if (relax.end_round() == 0) break;
-      }
-      seg.adopt_labels(relax.labels());
+      const StepsPass steps_pass = [&](const StepUse& use) {
+        for_steps([&](std::size_t, const std::vector<Eigen::Vector3d>& X,
+                      const std::vector<Eigen::Vector3d>& D) { use(X, D); },
+                  nullptr);
+      };
+      finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
+        if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
+      });
+      if (!po.quiet) std::fprintf(stderr, "\n");
     }
     const std::vector<int> labels = seg.labels();
     const auto palette = cluster_palette(seg.adjacency(), labels);

@@ -52,6 +52,10 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--relax-rounds", type=int, default=None,
                    help="rounds of boundary relaxation over the whole sequence (default: 2 for a dynamic mesh, "
                         "0 for a registered sequence; 0 keeps the per-step boundaries)")
+    p.add_argument("--splits", type=int, default=None,
+                   help="most whole-sequence splits after the relaxation: a cluster whose pieces drift apart by more "
+                        "than t_transf over the sequence, when the split gains more than the cheapest merge would "
+                        "lose (-1: while one pays; default -1 for a dynamic mesh, 0 with a matching)")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
@@ -128,6 +132,8 @@ def run_segment(args) -> int:
         raise SystemExit("meshseq: --min-cluster must be below 1")
     if args.relax_rounds is not None and args.relax_rounds < 0:
         raise SystemExit("meshseq: --relax-rounds must be >= 0")
+    if args.splits is not None and args.splits < -1:
+        raise SystemExit("meshseq: --splits must be >= -1")
     stage = _core.OutputDir(os.fspath(args.output))  # refuses an unwritable OUT before any work
     try:
         if not args.inputs and args.matching in ("auto", "identity", "cpd"):
@@ -136,7 +142,8 @@ def run_segment(args) -> int:
             warnings.simplefilter("always")
             result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
                              error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
-                             relax_rounds=args.relax_rounds, matching=args.matching, match_options=_options(args),
+                             relax_rounds=args.relax_rounds, splits=args.splits, matching=args.matching,
+                             match_options=_options(args),
                              progress=not args.quiet)
         _registration_warnings(caught)
         save_segmentation(result, args.output, preview=not args.no_preview, quiet=args.quiet, stage=stage)

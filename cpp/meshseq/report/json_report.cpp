@@ -59,7 +59,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"t_transf\": " << num(p.t_transf) << ",\n    \"t_transf_fraction\": " << num(p.t_transf / d) << ",\n";
   o << "    \"error\": " << json_string(to_string(p.error)) << ",\n";
   o << "    \"neighbours\": " << p.neighbours << ",\n    \"min_cluster\": " << num(p.min_cluster) << ",\n";
-  o << "    \"relax_rounds\": " << p.relax_rounds << ",\n";
+  o << "    \"relax_rounds\": " << p.relax_rounds << ",\n    \"splits\": " << p.splits << ",\n";
   o << "    \"min_cluster_vertices\": "
     << static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(seg.adjacency().size()))) << ",\n";
   const Thresholds& t = r.thresholds;
@@ -116,7 +116,15 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "}";
     first = false;
   }
-  o << "\n  ]";
+  o << "\n  ],\n  \"splits\": [";
+  first = true;
+  for (const auto& w : seg.splits()) {
+    o << (first ? "\n" : ",\n") << "    {\"parent\": " << w.parent << ", \"piece\": " << w.piece
+      << ", \"first_frame\": " << w.first_frame << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": ["
+      << w.weakest[0] << ", " << w.weakest[1] << "], \"loss\": " << num(w.loss / (d * d)) << "}";
+    first = false;
+  }
+  o << (first ? "]" : "\n  ]");
   // Extra members from the caller, spliced into the top-level object.
   std::string extra = r.extra;
   const auto lb = extra.find('{'), rb = extra.rfind('}');

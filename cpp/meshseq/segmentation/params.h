@@ -1,6 +1,6 @@
 // Params: every option of the segmentation, one name from the command line
 // (--t-static, --t-transf, --error, --neighbours, --min-cluster,
-// --relax-rounds) to this struct.
+// --relax-rounds, --splits) to this struct.
 //
 // t_static     a vertex is static when its displacement norm is below it (input units)
 // t_transf     largest residual tolerated for a point of a rigid or stretched cluster
@@ -10,8 +10,11 @@
 // neighbours   n of the extended cluster: the n nearest outside vertices (paper: 3)
 // min_cluster  clusters under this fraction of the vertices are merged into the
 //              neighbour whose motion fits them best (paper: 3 %)
-// relax_rounds rounds of SequenceRelaxation after the last step (two passes over the frames
+// relax_rounds rounds of SequenceRelaxation after the last step (one pass over the frames
 //              each; 0: the paper's per-step boundaries unchanged)
+// splits       most whole-sequence splits after it (PartSplit: the cluster that gains most,
+//              when it gains more than the cheapest merge of two clusters would lose);
+//              -1: while one pays; 0: none
 // The command line takes t_static and t_transf as fractions of frame 0's bounding-box
 // diagonal and resolves them; this struct always holds input units.
 #pragma once
@@ -26,6 +29,7 @@ struct Params {
   int neighbours = 3;
   double min_cluster = 0.03;
   int relax_rounds = 2;
+  int splits = -1;
 };
 
 }  // namespace meshseq

@@ -330,6 +330,64 @@ void Segmenter::adopt_labels(const std::vector<int>& labels) {
   for (auto v : mesh_.vertices()) cluster_[v] = labels[v.idx()];
 }
 
+void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
+  if (s.piece != static_cast<int>(records_.size()) || s.parent < 0 || s.parent >= s.piece)
+    throw std::invalid_argument("apply_split: the split does not follow this segmentation");
+  ClusterRecord r;
+  r.id = s.piece;
+  r.kind = records_[s.parent].kind;
+  r.first_frame = s.first_frame;
+  r.last_frame = step_ - 1;
+  r.parent = s.parent;
+  records_.push_back(r);
+  live_.push_back(Live{r.id, r.kind, {}, Motion{}});
+  Event e{Event::Type::created, s.first_frame, r.id, s.parent, r.kind, r.kind};
+  events_.insert(std::upper_bound(events_.begin(), events_.end(), e,
+                                  [](const Event& a, const Event& b) { return a.frame < b.frame; }),
+                 e);
+  splits_.push_back(s);
+  adopt_labels(labels);
+}
+
+void Segmenter::begin_refit() {
+  old_motions_.clear();
+  for (const auto& c : live_) {
+    old_motions_[c.id] = std::move(records_[c.id].motions);
+    records_[c.id].motions.clear();
+  }
+  refit_ = 0;
+}
+
+void Segmenter::refit_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  if (refit_ < 0 || refit_ >= step_) throw std::logic_error("refit_step: call begin_refit, then once per step");
+  if (X.size() != adj_.size() || D.size() != adj_.size()) throw std::invalid_argument("refit_step: one point per frame-0 vertex");
+  Points Xc(X.size()), Yc(X.size());
+  for (std::size_t v = 0; v < X.size(); ++v) {
+    Xc[v] = X[v] - centre_;
+    Yc[v] = Xc[v] + D[v];
+  }
+  const StepPoints P{Xc, Yc};
+  for (auto& c : live_) {
+    ClusterRecord& r = records_[c.id];
+    if (refit_ < r.first_frame) continue;
+    // The kind it had at this step: from its old motions, else its kind now.
+    ClusterKind kind = r.kind;
+    bool found = false;
+    for (const auto& m : old_motions_[c.id])
+      if (m.frame == refit_) {
+        kind = m.kind;
+        found = true;
+      }
+    if (!found && !old_motions_[c.id].empty() && refit_ < old_motions_[c.id].front().frame) kind = ClusterKind::static_;
+    if (kind == ClusterKind::static_) continue;
+    r.motions.push_back(StepMotion{refit_, kind, fit_motion(kind, sums_of(c.members, P)).uncentred(centre_)});
+  }
+  if (++refit_ == step_) {
+    refit_ = -1;
+    old_motions_.clear();
+  }
+}
+
 std::vector<int> Segmenter::labels() const {
   std::vector<int> out(adj_.size(), -1);
   for (auto v : mesh_.vertices()) out[v.idx()] = cluster_[v];

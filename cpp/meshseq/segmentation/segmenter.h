@@ -17,6 +17,7 @@
 // Per-vertex data are property maps of mesh(): "v:tracked" (Point3), "v:displacement"
 // (Vector3), "v:cluster" (int), "v:reposed" (Point3). Memory holds frame 0 and one step.
 #pragma once
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_merging.h"
 #include "meshseq/segmentation/params.h"
+#include "meshseq/segmentation/part_split.h"
 
 namespace meshseq {
 
@@ -65,9 +67,18 @@ class Segmenter {
   // Replace the final labels (after SequenceRelaxation): cluster sizes follow; a cluster left
   // with no vertex is no longer final.
   void adopt_labels(const std::vector<int>& labels);
+  // Take a whole-sequence split (PartSplit) with the labels it left: the piece gets a record
+  // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
+  // the steps did not see it) and a creation event. Then refit the motions.
+  void apply_split(const std::vector<int>& labels, const Split& s);
+  // Refit the recorded per-step motions of the final clusters to their final vertices: call
+  // begin_refit(), then refit_step(X, D) for every step in order, as add_step was called.
+  void begin_refit();
+  void refit_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<int> labels() const;
   const std::vector<ClusterRecord>& clusters() const { return records_; }
   const std::vector<Event>& events() const { return events_; }
+  const std::vector<Split>& splits() const { return splits_; }
   double reconstruction_rmse() const;
   const Params& params() const { return p_; }
   const Mesh& mesh() const { return mesh_; }
@@ -100,7 +111,10 @@ class Segmenter {
   std::vector<Live> live_;
   std::vector<ClusterRecord> records_;
   std::vector<Event> events_;
+  std::vector<Split> splits_;
   int step_ = 0;
+  int refit_ = -1;  // the next step refit_step expects; -1 outside a refit
+  std::map<int, std::vector<StepMotion>> old_motions_;  // per final cluster, while refitting
   double sse_ = 0.0;
   double sse_count_ = 0.0;
 };

@@ -127,31 +127,32 @@ def _positions(src: FrameSource, store, n0: int):
             yield src.mesh(k)[0][track]
 
 
-def relax_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, rounds: int, progress: bool = False) -> None:
-    """Boundaries of a finished Segmenter moved to where the whole sequence puts them
-    (SequenceRelaxation), `rounds` rounds of two passes over the frames; store is the
-    MatchDir of a registered sequence, None for a dynamic mesh."""
-    if rounds <= 0:
-        return
-    relax = _core.SequenceRelaxation(seg, V0)
-    bar = Progress("boundaries", 2 * rounds, progress)
-    for _ in range(rounds):
-        for X in _positions(src, store, len(V0)):
-            relax.fit(X)
+def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False) -> int:
+    """The whole-sequence stage of a finished Segmenter (meshseq._core.finish_over_sequence):
+    boundary relaxation (seg.params.relax_rounds rounds), whole-sequence splits (seg.params.splits),
+    motions refitted. store is the MatchDir of a registered sequence, None for a dynamic mesh.
+    Returns the number of splits made."""
+    p = seg.params
+    if p.relax_rounds <= 0 and p.splits == 0:
+        return 0
+    bar = Progress("whole sequence", 0, progress)
+
+    def tick(stage, passes):
+        bar.label, bar.total = f"{stage}", passes
         bar.step()
-        for X in _positions(src, store, len(V0)):
-            relax.score(X)
-        bar.step()
-        if relax.end_round() == 0:
-            break
+
+    def steps():
+        return _dynamic_steps(src, "", False) if store is None else _tracked_steps(src, store, "", False)
+
+    made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)), steps, tick)
     bar.close()
-    seg.adopt_labels(relax.labels().astype(np.int32))
+    return made
 
 
 def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: Optional[float] = None,
             absolute: bool = False, error: Optional[str] = None, neighbours: int = 3,
-            min_cluster: float = 0.03, relax_rounds: Optional[int] = None, matching: str = "auto", match_options=None,
-            progress: bool = False) -> Segmentation:
+            min_cluster: float = 0.03, relax_rounds: Optional[int] = None, splits: Optional[int] = None,
+            matching: str = "auto", match_options=None, progress: bool = False) -> Segmentation:
     """Segment a mesh sequence into static, stretched and rigid clusters.
 
     frames       mesh paths in frame order, a directory, a glob, or a list of (V, F) arrays
@@ -167,6 +168,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  (two passes over the frames each; 0 keeps the per-step boundaries); None: 2
                  for a dynamic mesh, 0 for a registered sequence, whose tracked positions drift
                  across boundaries over the frames (docs/method.md).
+    splits       most whole-sequence splits after the relaxation: the cluster whose two-way
+                 split explains the motions since frame 0 best is split when it gains more than
+                 the cheapest merge of two clusters would lose (-1: while one pays; 0: none);
+                 None: -1 for a dynamic mesh, 0 for a registered sequence (the same drift).
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -190,6 +195,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         raise ValueError("min_cluster must be in [0, 1)")
     if relax_rounds is not None and relax_rounds < 0:
         raise ValueError("relax_rounds must be >= 0")
+    if splits is not None and splits < -1:
+        raise ValueError("splits must be >= -1")
     for name, v in (("t_static", t_static), ("t_transf", t_transf)):
         if v is not None and not (np.isfinite(v) and v >= 0):
             raise ValueError(f"{name} must be a non-negative number")
@@ -224,6 +231,9 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     relax_derived = relax_rounds is None
     if relax_rounds is None:
         relax_rounds = 2 if mode == "identity" else 0
+    splits_derived = splits is None
+    if splits is None:
+        splits = -1 if mode == "identity" else 0
 
     def steps(label):
         return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
@@ -241,11 +251,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         params = _core.Params()
         params.t_static, params.t_transf = ts, tt
         params.error, params.neighbours, params.min_cluster = error, int(neighbours), float(min_cluster)
-        params.relax_rounds = int(relax_rounds)
+        params.relax_rounds, params.splits = int(relax_rounds), int(splits)
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        relax_over_sequence(seg, src, store, V0, params.relax_rounds, progress)
+        finish_over_sequence(seg, src, store, V0, progress)
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
@@ -274,6 +284,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         doc["parameters"]["derived"]["relax_rounds"] = (
             f"{relax_rounds} for a {kind}" + ("" if mode == "identity" else ": tracked positions drift across boundaries")
             if relax_derived else None)
+        doc["parameters"]["derived"]["splits"] = (
+            ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
+            + ("" if mode == "identity" else ": tracked positions drift across boundaries")
+            if splits_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
     finally:
         if tmp is not None:

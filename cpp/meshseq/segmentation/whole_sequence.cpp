@@ -1,0 +1,77 @@
+#include "meshseq/segmentation/whole_sequence.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "meshseq/segmentation/sequence_relaxation.h"
+
+namespace meshseq {
+
+namespace {
+std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
+  std::map<int, ClusterKind> k;
+  for (const auto& r : seg.clusters()) k[r.id] = r.kind;
+  return k;
+}
+}  // namespace
+
+std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
+                                       const PositionsPass& positions, const StepsPass& steps,
+                                       const PassProgress& progress) {
+  const Params& p = seg.params();
+  int passes = 0;
+  auto tick = [&](const char* stage) {
+    if (progress) progress(stage, ++passes);
+  };
+  bool changed = false;
+  auto relax = [&] {
+    if (p.relax_rounds <= 0) return;
+    SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0);
+    std::size_t moved = 0;
+    for (int round = 0; round < p.relax_rounds; ++round) {
+      positions([&](const std::vector<Eigen::Vector3d>& X) {
+        r.fit(X);
+        r.score(X);
+      });
+      tick("boundaries");
+      const std::size_t m = r.end_round();
+      moved += m;
+      if (m == 0) break;
+    }
+    if (moved > 0) {
+      seg.adopt_labels(r.labels());
+      changed = true;
+    }
+  };
+  relax();
+
+  std::vector<Split> splits;
+  const auto labels0 = seg.labels();
+  const std::size_t clusters = std::set<int>(labels0.begin(), labels0.end()).size();
+  const std::size_t cap = p.splits < 0 ? clusters : static_cast<std::size_t>(p.splits);
+  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(X0.size())));
+  while (splits.size() < cap) {
+    PartSplit search(seg.adjacency(), seg.labels(), kinds_of(seg), X0, static_cast<int>(seg.clusters().size()),
+                    min_size, p.t_transf);
+    bool more = true;
+    while (more) {
+      positions([&](const std::vector<Eigen::Vector3d>& X) { search.add_frame(X); });
+      tick("parts");
+      more = search.end_pass();
+    }
+    if (!search.split()) break;
+    seg.apply_split(search.labels(), *search.split());
+    splits.push_back(*search.split());
+    changed = true;
+    relax();
+  }
+  if (changed) {
+    seg.begin_refit();
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { seg.refit_step(X, D); });
+    tick("motions");
+  }
+  return splits;
+}
+
+}  // namespace meshseq

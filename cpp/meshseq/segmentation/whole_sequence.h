@@ -1,0 +1,38 @@
+// finish_over_sequence: what the segmentation does with the whole sequence after its last
+// step, the same for the Python module and the C++ executable.
+//
+// 1. SequenceRelaxation, p.relax_rounds rounds (one pass over the frames each): boundaries
+//    move to where the motions from frame 0 to every frame put them.
+// 2. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
+//    made clusters): split the cluster that gains most when it gains more than the cheapest
+//    merge would lose; each split is followed by the relaxation again.
+// 3. If any label changed, the recorded per-step motions are refitted to the final clusters.
+//
+// seg         a Segmenter that has taken every step; changed in place.
+// X0          frame-0 positions.
+// positions   positions(use) calls use(Xf) for f = 1 .. N-1 in order: the positions of the
+//             frame-0 vertices (tracked, for a registered sequence); read again at each pass.
+// steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
+// progress    progress(stage, pass): called after each pass (may be empty).
+// Returns the splits made. Memory: one frame at a time, plus per frame and cluster sums.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "meshseq/segmentation/part_split.h"
+#include "meshseq/segmentation/segmenter.h"
+
+namespace meshseq {
+
+using PointsUse = std::function<void(const std::vector<Eigen::Vector3d>&)>;
+using StepUse = std::function<void(const std::vector<Eigen::Vector3d>&, const std::vector<Eigen::Vector3d>&)>;
+using PositionsPass = std::function<void(const PointsUse&)>;
+using StepsPass = std::function<void(const StepUse&)>;
+using PassProgress = std::function<void(const std::string&, int)>;
+
+std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
+                                       const PositionsPass& positions, const StepsPass& steps,
+                                       const PassProgress& progress = {});
+
+}  // namespace meshseq

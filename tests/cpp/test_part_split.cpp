@@ -1,0 +1,81 @@
+// PartSplit on a strip whose far end turns slowly about x = 7.5 while the rest translates: the
+// cluster that holds both is split at the joint, dated by when the two drift apart; the same
+// strip labelled by its true parts is left alone.
+#include <catch2/catch.hpp>
+
+#include <map>
+
+#include "meshes.h"
+#include "meshseq/segmentation/part_split.h"
+
+using namespace meshseq;
+
+namespace {
+// Frames 1..4: everything translates by 0.1 f along z; x >= 8 also turns by 0.02 f rad about
+// the line x = 7.5 (y axis direction).
+std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (int f = 1; f <= 4; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() >= 8.0) {
+        const Eigen::Vector3d c(7.5, x.y(), 0);
+        x = R * (x - c) + c;
+      }
+      x.z() += 0.1 * f;
+    }
+    out.push_back(X);
+  }
+  return out;
+}
+
+PartSplit search(const TriangleMesh& m, const std::vector<int>& labels, int clusters) {
+  std::map<int, ClusterKind> kinds;
+  for (int c = 0; c < clusters; ++c) kinds[c] = ClusterKind::rigid;
+  PartSplit s(Adjacency(m.V.size(), m.F), labels, kinds, m.V, clusters, 3, 0.05);
+  const auto frames = frames_of(m);
+  bool more = true;
+  for (int pass = 0; more && pass < 20; ++pass) {
+    for (const auto& X : frames) s.add_frame(X);
+    more = s.end_pass();
+  }
+  CHECK_FALSE(more);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("A cluster holding a slowly turning end is split at its joint", "[split]") {
+  const TriangleMesh m = test::grid(10, 2);
+  // 0: x <= 2 and 1: 2 < x <= 5 are one rigid part cut in two; 2: x > 5 holds the joint.
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 2 ? 0 : m.V[v].x() <= 5 ? 1 : 2;
+  const PartSplit s = search(m, labels, 3);
+  REQUIRE(s.split());
+  const Split& w = *s.split();
+  CHECK(w.parent == 2);
+  CHECK(w.piece == 3);
+  CHECK(w.weakest[0] == 0);
+  CHECK(w.weakest[1] == 1);
+  CHECK(w.loss == Approx(0.0).margin(1e-9));
+  CHECK(w.gain > 1e-3);
+  // The smaller piece (x = 6, 7) drifts from where the turning end's motion carries it by
+  // 0.02 f x its RMS distance to the axis (1.12): more than 0.05 from frame 3 on, made by step 2.
+  CHECK(w.first_frame == 2);
+  const int far = s.labels()[m.V.size() - 1];  // x = 10
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    if (m.V[v].x() >= 8.0) CHECK(s.labels()[v] == far);
+    else if (m.V[v].x() > 5.0) CHECK(s.labels()[v] != far);
+    if (m.V[v].x() > 5.0) CHECK(s.labels()[v] >= 2);
+    else CHECK(s.labels()[v] == labels[v]);
+  }
+}
+
+TEST_CASE("Clusters that are the true parts are not split", "[split]") {
+  const TriangleMesh m = test::grid(10, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 3 ? 0 : m.V[v].x() < 8 ? 1 : 2;
+  const PartSplit s = search(m, labels, 3);
+  CHECK_FALSE(s.split());
+  CHECK(s.labels() == labels);
+}
