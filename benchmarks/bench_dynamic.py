@@ -79,7 +79,7 @@ def horse(args) -> int | None:
     err = reposing_errors(frames, labels, diag)
     print(f"horse gallop: {len(frames)} frames, {len(frames[0])} vertices, diagonal {diag:.4f}")
     print(f"  read {t['read']:.3f} s | thresholds {t['thresholds']:.3f} s | segment {t['segment']:.3f} s "
-          f"({1000 * t['segment'] / (len(frames) - 1):.1f} ms a step) + boundary relaxation {t['relax']:.3f} s "
+          f"({1000 * t['segment'] / (len(frames) - 1):.1f} ms a step) + whole-sequence stage {t['relax']:.3f} s "
           f"(frames in memory) | write {t['write']:.3f} s")
     print(f"  peak RSS {peak_rss_mb():.0f} MB (process baseline before reading {rss0:.0f} MB)")
     print(f"  t_static {thr['t_static'] / diag:.5f}, t_transf {thr['t_transf'] / diag:.5f} of the diagonal; "
