@@ -22,42 +22,37 @@ FitSums x_only(const FitSums& S) {
 PartSplit::PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
                    const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
                    int max_passes)
-    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), next_id_(next_id),
+    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), next_id_(next_id),
       min_size_(std::max<std::size_t>(min_size, 3)), t_transf_(t_transf), max_passes_(max_passes) {
-  centre_.setZero();
-  for (const auto& x : X0) centre_ += x;
-  if (!X0.empty()) centre_ /= static_cast<double>(X0.size());
-  X0_.reserve(X0.size());
-  for (const auto& x : X0) X0_.push_back(centred(x));
-  residual_.assign(X0_.size(), 0.0);
+  residual_.assign(frame0_.points.size(), 0.0);
   for (int l : labels_) kind_of_.emplace(l, ClusterKind::rigid);
 }
 
 void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
-  if (Xf.size() != X0_.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
+  if (Xf.size() != frame0_.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
   if (pass_ == 0) {
     std::map<int, FitSums> S;
-    for (std::size_t v = 0; v < X0_.size(); ++v) S[labels_[v]].add(X0_[v], centred(Xf[v]));
+    for (std::size_t v = 0; v < frame0_.points.size(); ++v) S[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
     std::map<int, Motion> M;
     for (const auto& [id, s] : S) {
       M[id] = fit_motion(kind_of_.at(id), s);
       sse_[id] += M[id].sse(s);
     }
-    for (std::size_t v = 0; v < X0_.size(); ++v)
-      residual_[v] += (M[labels_[v]].apply(X0_[v]) - centred(Xf[v])).squaredNorm();
+    for (std::size_t v = 0; v < frame0_.points.size(); ++v)
+      residual_[v] += (M[labels_[v]].apply(frame0_.points[v]) - frame0_(Xf[v])).squaredNorm();
     sums_.push_back(std::move(S));
   } else {
     for (auto& c : candidates_) {
       if (c.done) continue;
       const ClusterKind kind = kind_of_.at(c.cluster);
       FitSums S[2];
-      for (std::size_t k = 0; k < c.members.size(); ++k) S[c.side[k] ? 1 : 0].add(X0_[c.members[k]], centred(Xf[c.members[k]]));
+      for (std::size_t k = 0; k < c.members.size(); ++k) S[c.side[k] ? 1 : 0].add(frame0_.points[c.members[k]], frame0_(Xf[c.members[k]]));
       const Motion M0 = fit_motion(kind, S[0]), M1 = fit_motion(kind, S[1]);
       for (std::size_t k = 0; k < c.members.size(); ++k) {
         const int v = c.members[k];
-        const Eigen::Vector3d y = centred(Xf[v]);
-        c.r0[k] += (M0.apply(X0_[v]) - y).squaredNorm();
-        c.r1[k] += (M1.apply(X0_[v]) - y).squaredNorm();
+        const Eigen::Vector3d y = frame0_(Xf[v]);
+        c.r0[k] += (M0.apply(frame0_.points[v]) - y).squaredNorm();
+        c.r1[k] += (M1.apply(frame0_.points[v]) - y).squaredNorm();
       }
       Motion d;
       d.L = M1.L - M0.L;

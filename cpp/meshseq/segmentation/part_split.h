@@ -27,6 +27,7 @@
 #include <optional>
 #include <vector>
 
+#include "meshseq/fit/centred_points.h"
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
 
@@ -62,7 +63,6 @@ class PartSplit {
     double split_sse = 0.0;
     bool done = false;
   };
-  Eigen::Vector3d centred(const Eigen::Vector3d& x) const { return x - centre_; }
   void start_candidates();
   bool reassign(Candidate& c);
   void decide();
@@ -70,8 +70,7 @@ class PartSplit {
   Adjacency adj_;  // a copy: the search may outlive the caller's
   std::vector<int> labels_;
   std::map<int, ClusterKind> kind_of_;
-  std::vector<Eigen::Vector3d> X0_;
-  Eigen::Vector3d centre_;
+  CentredPoints frame0_;  // frame-0 positions, the reference of every fit
   int next_id_;
   std::size_t min_size_;
   double t_transf_;

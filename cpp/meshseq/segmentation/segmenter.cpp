@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "meshseq/fit/centred_points.h"
 #include "meshseq/segmentation/boundary_relaxation.h"
 #include "meshseq/segmentation/decompose.h"
 
@@ -19,9 +20,7 @@ Point3 pt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Segmenter::Segmenter(const TriangleMesh& frame0, const Params& p)
     : p_(p), mesh_(to_surface_mesh(frame0)), adj_(frame0.V.size(), frame0.F) {
   if (frame0.V.empty()) throw std::invalid_argument("frame 0 has no vertex");
-  centre_.setZero();
-  for (const auto& v : frame0.V) centre_ += v;
-  centre_ /= static_cast<double>(frame0.V.size());
+  centre_ = centroid(frame0.V);
   tracked_ = mesh_.add_property_map<VertexIndex, Point3>("v:tracked", Point3(0, 0, 0)).first;
   displacement_ = mesh_.add_property_map<VertexIndex, Vector3>("v:displacement", Vector3(0, 0, 0)).first;
   cluster_ = mesh_.add_property_map<VertexIndex, int>("v:cluster", -1).first;

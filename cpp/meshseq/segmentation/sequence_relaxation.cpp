@@ -9,12 +9,7 @@ namespace meshseq {
 SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> labels,
                                        std::map<int, ClusterKind> kind_of, const std::vector<Eigen::Vector3d>& X0,
                                        int band)
-    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), band_(band) {
-  centre_.setZero();
-  for (const auto& x : X0) centre_ += x;
-  if (!X0.empty()) centre_ /= static_cast<double>(X0.size());
-  X0_.reserve(X0.size());
-  for (const auto& x : X0) X0_.push_back(centred(x));
+    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), band_(band) {
   prepare_band();
 }
 
@@ -48,7 +43,7 @@ void SequenceRelaxation::prepare_band() {
 
 void SequenceRelaxation::fit(const std::vector<Eigen::Vector3d>& Xf) {
   std::map<int, FitSums> sums;
-  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(X0_[v], centred(Xf[v]));
+  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
   std::map<int, Motion> m;
   for (const auto& [id, S] : sums) {
     const auto k = kind_of_.find(id);
@@ -61,8 +56,8 @@ void SequenceRelaxation::score(const std::vector<Eigen::Vector3d>& Xf) {
   const auto& m = motions_.at(scored_++);
   for (std::size_t k = 0; k < band_vertices_.size(); ++k) {
     const int v = band_vertices_[k];
-    const Eigen::Vector3d y = centred(Xf[v]);
-    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(X0_[v]) - y).squaredNorm();
+    const Eigen::Vector3d y = frame0_(Xf[v]);
+    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(frame0_.points[v]) - y).squaredNorm();
   }
 }
 

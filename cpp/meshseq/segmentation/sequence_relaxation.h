@@ -22,6 +22,7 @@
 #include <map>
 #include <vector>
 
+#include "meshseq/fit/centred_points.h"
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
 
@@ -37,12 +38,10 @@ class SequenceRelaxation {
   const std::vector<int>& labels() const { return labels_; }
 
  private:
-  Eigen::Vector3d centred(const Eigen::Vector3d& x) const { return x - centre_; }
   Adjacency adj_;  // a copy: the relaxation may outlive the caller's
   std::vector<int> labels_;
   std::map<int, ClusterKind> kind_of_;
-  std::vector<Eigen::Vector3d> X0_;
-  Eigen::Vector3d centre_;
+  CentredPoints frame0_;  // frame-0 positions, the reference of every fit
   int band_;
   std::vector<std::map<int, Motion>> motions_;  // per frame, per cluster
   std::size_t scored_ = 0;                       // frames scored this round
