@@ -110,8 +110,7 @@ TEST_CASE("Sequence relaxation moves a misplaced boundary column back", "[relaxa
       }
     frames.push_back(X);
   }
-  for (const auto& X : frames) relax.fit(X);
-  for (const auto& X : frames) relax.score(X);
+  for (const auto& X : frames) relax.add_frame(X);
   CHECK(relax.end_round() == 3);  // the three vertices of column x = 5
   for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(relax.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
 }

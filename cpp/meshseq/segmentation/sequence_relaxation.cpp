@@ -1,6 +1,7 @@
 #include "meshseq/segmentation/sequence_relaxation.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "meshseq/segmentation/boundary_relaxation.h"
 
@@ -37,11 +38,10 @@ void SequenceRelaxation::prepare_band() {
     for (int l : near[v]) c.emplace_back(l, 0.0);
     costs_.push_back(std::move(c));
   }
-  motions_.clear();
-  scored_ = 0;
 }
 
-void SequenceRelaxation::fit(const std::vector<Eigen::Vector3d>& Xf) {
+void SequenceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
+  if (Xf.size() != labels_.size()) throw std::invalid_argument("SequenceRelaxation: one position per frame-0 vertex");
   std::map<int, FitSums> sums;
   for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
   std::map<int, Motion> m;
@@ -49,11 +49,6 @@ void SequenceRelaxation::fit(const std::vector<Eigen::Vector3d>& Xf) {
     const auto k = kind_of_.find(id);
     m[id] = fit_motion(k == kind_of_.end() ? ClusterKind::rigid : k->second, S);
   }
-  motions_.push_back(std::move(m));
-}
-
-void SequenceRelaxation::score(const std::vector<Eigen::Vector3d>& Xf) {
-  const auto& m = motions_.at(scored_++);
   for (std::size_t k = 0; k < band_vertices_.size(); ++k) {
     const int v = band_vertices_[k];
     const Eigen::Vector3d y = frame0_(Xf[v]);

@@ -8,16 +8,16 @@
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of (cluster id -> kind), X0 (frame-0 positions).
-// A round is two passes over frames 1 .. N-1, in the same order:
-//   fit(Xf)    accumulates every cluster's sums frame 0 -> f and fits its motion;
-//   score(Xf)  adds, for every vertex within `band` rings of a boundary, its squared residual
-//              under the motion of every cluster within `band` rings of it;
+// A round is one pass over frames 1 .. N-1:
+//   add_frame(Xf)  fits every cluster's motion frame 0 -> f, then adds, for every vertex within
+//              `band` rings of a boundary, its squared residual under the motion of every
+//              cluster within `band` rings of it;
 //   end_round()  reassigns in memory: a vertex takes an adjacent cluster whose total is lower
 //              than its own by more than 1e-9 of it, repeatedly, while anything moves; pieces
 //              cut off from their cluster rejoin the neighbour they share most edges with.
 //              Returns the number of vertices that changed cluster.
 // Xf are the positions at frame f of the frame-0 vertices (tracked positions for a registered
-// sequence). Memory: one motion per cluster and frame, and the band's scores.
+// sequence). Memory: the band's scores (one frame's motions at a time).
 #pragma once
 #include <map>
 #include <vector>
@@ -32,8 +32,7 @@ class SequenceRelaxation {
  public:
   SequenceRelaxation(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
                      const std::vector<Eigen::Vector3d>& X0, int band = 3);
-  void fit(const std::vector<Eigen::Vector3d>& Xf);
-  void score(const std::vector<Eigen::Vector3d>& Xf);
+  void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   std::size_t end_round();
   const std::vector<int>& labels() const { return labels_; }
 
@@ -43,8 +42,6 @@ class SequenceRelaxation {
   std::map<int, ClusterKind> kind_of_;
   CentredPoints frame0_;  // frame-0 positions, the reference of every fit
   int band_;
-  std::vector<std::map<int, Motion>> motions_;  // per frame, per cluster
-  std::size_t scored_ = 0;                       // frames scored this round
   std::vector<int> band_vertices_;
   std::vector<std::vector<std::pair<int, double>>> costs_;  // per band vertex: (cluster, total)
   void prepare_band();

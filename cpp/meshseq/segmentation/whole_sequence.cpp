@@ -30,10 +30,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0);
     std::size_t moved = 0;
     for (int round = 0; round < p.relax_rounds; ++round) {
-      positions([&](const std::vector<Eigen::Vector3d>& X) {
-        r.fit(X);
-        r.score(X);
-      });
+      positions([&](const std::vector<Eigen::Vector3d>& X) { r.add_frame(X); });
       tick("boundaries");
       const std::size_t m = r.end_round();
       moved += m;
