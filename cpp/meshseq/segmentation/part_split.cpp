@@ -6,6 +6,8 @@
 #include <queue>
 #include <set>
 
+#include "meshseq/segmentation/decompose.h"
+
 namespace meshseq {
 
 namespace {
@@ -69,14 +71,17 @@ void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
 // vertex its cluster explains worst.
 void PartSplit::start_candidates() {
   std::map<int, std::vector<int>> members;
-  for (std::size_t v = 0; v < labels_.size(); ++v) members[labels_[v]].push_back(static_cast<int>(v));
+  slot_.assign(labels_.size(), -1);
+  for (std::size_t v = 0; v < labels_.size(); ++v) {
+    auto& m = members[labels_[v]];
+    slot_[v] = static_cast<int>(m.size());
+    m.push_back(static_cast<int>(v));
+  }
   for (auto& [id, m] : members) {
     if (kind_of_.at(id) == ClusterKind::static_ || m.size() < 2 * min_size_) continue;
     Candidate c;
     c.cluster = id;
     c.members = m;
-    std::vector<int> slot(labels_.size(), -1);
-    for (std::size_t k = 0; k < m.size(); ++k) slot[m[k]] = static_cast<int>(k);
     std::size_t worst = 0;
     for (std::size_t k = 1; k < m.size(); ++k)
       if (residual_[m[k]] > residual_[m[worst]]) worst = k;
@@ -89,8 +94,8 @@ void PartSplit::start_candidates() {
       const int v = q.front();
       q.pop();
       for (int u : adj_.neighbours(v)) {
-        if (slot[u] < 0 || c.side[slot[u]] || taken >= min_size_) continue;
-        c.side[slot[u]] = 1;
+        if (labels_[u] != id || c.side[slot_[u]] || taken >= min_size_) continue;
+        c.side[slot_[u]] = 1;
         ++taken;
         q.push(u);
       }
@@ -106,34 +111,17 @@ void PartSplit::start_candidates() {
 bool PartSplit::reassign(Candidate& c) {
   std::vector<char> side(c.members.size());
   for (std::size_t k = 0; k < side.size(); ++k) side[k] = c.r1[k] < c.r0[k] ? 1 : 0;
-  std::vector<int> slot(labels_.size(), -1);
-  for (std::size_t k = 0; k < c.members.size(); ++k) slot[c.members[k]] = static_cast<int>(k);
   for (char s : {char(1), char(0)}) {
-    std::vector<int> comp(side.size(), -1);
-    std::vector<std::size_t> size;
-    for (std::size_t k = 0; k < side.size(); ++k) {
-      if (side[k] != s || comp[k] >= 0) continue;
-      const int id = static_cast<int>(size.size());
-      size.push_back(0);
-      std::vector<int> stack{static_cast<int>(k)};
-      comp[k] = id;
-      while (!stack.empty()) {
-        const int j = stack.back();
-        stack.pop_back();
-        ++size[id];
-        for (int u : adj_.neighbours(c.members[j])) {
-          const int i = slot[u];
-          if (i >= 0 && side[i] == s && comp[i] < 0) {
-            comp[i] = id;
-            stack.push_back(i);
-          }
-        }
-      }
-    }
-    if (size.size() < 2) continue;
-    const int big = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<int> subset;
     for (std::size_t k = 0; k < side.size(); ++k)
-      if (side[k] == s && comp[k] != big) side[k] = s ? 0 : 1;
+      if (side[k] == s) subset.push_back(c.members[k]);
+    const auto comps = connected_components(adj_, subset);
+    if (comps.size() < 2) continue;
+    const auto big = std::max_element(comps.begin(), comps.end(),
+                                      [](const auto& x, const auto& y) { return x.size() < y.size(); });
+    for (auto it = comps.begin(); it != comps.end(); ++it)
+      if (it != big)
+        for (int v : *it) side[slot_[v]] = s ? 0 : 1;
   }
   const bool moved = side != c.side;
   c.side = std::move(side);

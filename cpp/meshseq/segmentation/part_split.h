@@ -80,6 +80,7 @@ class PartSplit {
   std::vector<std::map<int, FitSums>> sums_;  // pass 0: per frame, per cluster
   std::map<int, double> sse_;                 // pass 0: per cluster, over the sequence
   std::vector<double> residual_;              // pass 0: per vertex, under its cluster's motion
+  std::vector<int> slot_;                     // per vertex: its index among its cluster's members
   std::vector<Candidate> candidates_;
   std::optional<Split> split_;
 };
