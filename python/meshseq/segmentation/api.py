@@ -114,6 +114,11 @@ def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
     bar.close()
 
 
+def _steps(src: FrameSource, store, label: str, progress: bool):
+    """(X, D) of every step: the identity for a dynamic mesh (store None), the tracking otherwise."""
+    return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
+
+
 def _positions(src: FrameSource, store, n0: int):
     """Positions at frames 1 .. N-1 of the frame-0 vertices (tracked for a registered sequence)."""
     if store is None:
@@ -138,13 +143,11 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
     bar = Progress("whole sequence", 0, progress)
 
     def tick(stage, passes):
-        bar.label, bar.total = f"{stage}", passes
+        bar.label, bar.total = stage, passes
         bar.step()
 
-    def steps():
-        return _dynamic_steps(src, "", False) if store is None else _tracked_steps(src, store, "", False)
-
-    made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)), steps, tick)
+    made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)),
+                                      lambda: _steps(src, store, "", False), tick)
     bar.close()
     return made
 
@@ -236,7 +239,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         splits = -1 if mode == "identity" else 0
 
     def steps(label):
-        return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
+        return _steps(src, store, label, progress)
 
     try:
         thresholds: dict[str, Any] = {}
