@@ -349,9 +349,10 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
 }
 
 void Segmenter::begin_refit() {
-  old_motions_.clear();
+  old_kinds_.clear();
   for (const auto& c : live_) {
-    old_motions_[c.id] = std::move(records_[c.id].motions);
+    auto& kinds = old_kinds_[c.id];
+    for (const auto& m : records_[c.id].motions) kinds[m.frame] = m.kind;
     records_[c.id].motions.clear();
   }
   refit_ = 0;
@@ -369,21 +370,19 @@ void Segmenter::refit_step(const std::vector<Eigen::Vector3d>& X, const std::vec
   for (auto& c : live_) {
     ClusterRecord& r = records_[c.id];
     if (refit_ < r.first_frame) continue;
-    // The kind it had at this step: from its old motions, else its kind now.
-    ClusterKind kind = r.kind;
-    bool found = false;
-    for (const auto& m : old_motions_[c.id])
-      if (m.frame == refit_) {
-        kind = m.kind;
-        found = true;
-      }
-    if (!found && !old_motions_[c.id].empty() && refit_ < old_motions_[c.id].front().frame) kind = ClusterKind::static_;
+    // The kind it had at this step: from its old motions, static before the first of them,
+    // else its kind now.
+    const auto& kinds = old_kinds_[c.id];
+    const auto at = kinds.find(refit_);
+    const ClusterKind kind = at != kinds.end()                             ? at->second
+                             : !kinds.empty() && refit_ < kinds.begin()->first ? ClusterKind::static_
+                                                                              : r.kind;
     if (kind == ClusterKind::static_) continue;
     r.motions.push_back(StepMotion{refit_, kind, fit_motion(kind, sums_of(c.members, P)).uncentred(centre_)});
   }
   if (++refit_ == step_) {
     refit_ = -1;
-    old_motions_.clear();
+    old_kinds_.clear();
   }
 }
 

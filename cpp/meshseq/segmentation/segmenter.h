@@ -114,7 +114,7 @@ class Segmenter {
   std::vector<Split> splits_;
   int step_ = 0;
   int refit_ = -1;  // the next step refit_step expects; -1 outside a refit
-  std::map<int, std::vector<StepMotion>> old_motions_;  // per final cluster, while refitting
+  std::map<int, std::map<int, ClusterKind>> old_kinds_;  // per final cluster, step -> kind, while refitting
   double sse_ = 0.0;
   double sse_count_ = 0.0;
 };
