@@ -8,6 +8,7 @@ import time
 from contextlib import contextmanager
 
 import numpy as np
+from meshseq import _core
 
 SHARED = os.environ.get("MESHSEQ_SHARED_DATA",
                         os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
@@ -31,12 +32,9 @@ def timed(store: dict, key: str):
 
 
 def horn(X: np.ndarray, Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Best rigid Y ~ X R^T + t (Kabsch/Horn by SVD), for re-posing in numpy."""
-    mx, my = X.mean(0), Y.mean(0)
-    U, _, Vt = np.linalg.svd((Y - my).T @ (X - mx))
-    d = np.sign(np.linalg.det(U @ Vt))
-    R = U @ np.diag([1.0, 1.0, d]) @ Vt
-    return R, my - R @ mx
+    """Best rigid Y ~ X R^T + t: the core's Horn fit (meshseq._core.fit_rigid)."""
+    m = _core.fit_rigid(X, Y)
+    return m["rotation"], m["translation"]
 
 
 def reposing_errors(frames: list[np.ndarray], labels: np.ndarray, diag: float) -> dict:
