@@ -315,10 +315,10 @@ PYBIND11_MODULE(_core, mod) {
         return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr).size();
       },
       py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
-      "After the last step: boundary relaxation and exchanges of parts over the whole sequence, then\n"
+      "After the last step: boundary relaxation and whole-sequence splits of parts, then\n"
       "motions refitted (meshseq/segmentation/whole_sequence.h). positions() iterates the (n,3)\n"
       "positions of the frame-0 vertices at frames 1..N-1; steps() the (X, D) of every step, as\n"
-      "add_step took them; progress(stage, pass) is called after each pass. Returns the exchanges made.");
+      "add_step took them; progress(stage, pass) is called after each pass. Returns the splits made.");
 
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),
