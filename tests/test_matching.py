@@ -9,7 +9,7 @@ import meshseq
 import numpy as np
 import pytest
 from meshseq import _core, synthetic
-from meshseq.matching.cpd import deformable_cpd, vertex_areas
+from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, match_pair
 from meshseq.matching.sequence import RegistrationWarning
 from meshseq.matching.store import MatchDir
@@ -70,6 +70,24 @@ def test_cpd_never_builds_dense_full_matrices(surfaces, monkeypatch):
     monkeypatch.setattr(cpd, "_estep_dense", spy)
     deformable_cpd(A, B, coarse=300)
     assert max(seen) <= 300 * 300
+
+
+def test_grid_reduction_follows_the_surface_not_the_sampling(surfaces):
+    """Two samplings of one surface reduced on one grid give about the same weighted points:
+    their centroids lie far closer than the sampling spacing; the total weight is kept and the
+    count of a searched grid never exceeds the target."""
+    from scipy.spatial import cKDTree
+
+    A, FA, B, FB, diag = surfaces
+    ra, wa, cell = reduce_points(A, vertex_areas(A, FA), 300)
+    rb, wb, _ = reduce_points(B, vertex_areas(B, FB), 300, cell=cell)
+    assert 0.85 * 300 <= len(ra) <= 300 and 0.8 * 300 <= len(rb) <= 1.2 * 300
+    assert np.isclose(wa.sum(), len(A)) and np.isclose(wb.sum(), len(B))
+    spacing = np.median(cKDTree(A).query(A, k=2)[0][:, 1])
+    assert np.average(cKDTree(rb).query(ra)[0], weights=wa) < 0.5 * spacing
+    assert np.allclose(wa @ ra / wa.sum(), vertex_areas(A, FA) @ A / len(A))
+    P, w, _ = reduce_points(A[:10], np.ones(10), 300)
+    assert len(P) == 10
 
 
 def test_projection_lands_on_the_surface(surfaces):

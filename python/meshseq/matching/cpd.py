@@ -7,11 +7,11 @@ Speed, following the method notes:
 - the field lives on k inducing points c_j taken from Y, through the Nyström features of
   the kernel, so the M-step solves an r x r system (r <= k significant eigenpairs) instead
   of an M x M one;
-- a coarse stage registers random subsamples of both sets with a dense E-step (the large
+- a coarse stage registers grid reductions of both sets (reduce_points) with a dense E-step (the large
   sigma of the first iterations couples every pair), then the field, evaluated at every
   point of Y, is refined on the full sets with the E-step truncated to the K nearest points
   of X (a k-d tree), valid once sigma is small.
-Coordinates are normalised as in CPD (each set to zero mean and unit RMS radius); beta,
+Coordinates are normalised as in CPD (each set to zero mean and unit RMS radius, weighted); beta,
 lam (lambda), w (outlier weight), tol and max_iter take CPD's meaning and defaults there.
 """
 
@@ -35,9 +35,9 @@ class CPDResult:
     converged: bool
 
 
-def _normalise(P: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    mean = P.mean(axis=0)
-    scale = float(np.sqrt(((P - mean) ** 2).sum(axis=1).mean())) or 1.0
+def _normalise(P: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    mean = weights @ P / weights.sum()
+    scale = float(np.sqrt(weights @ ((P - mean) ** 2).sum(axis=1) / weights.sum())) or 1.0
     return (P - mean) / scale, mean, scale
 
 
@@ -85,6 +85,51 @@ def _estep_knn(tree, X, T, sigma2, w, K, a, pi):
     Pt1 = np.bincount(idx.ravel(), weights=P.ravel(), minlength=N)
     PX = np.einsum("mk,mkd->md", P, X[idx])
     return P1, Pt1, PX, -(a * np.log(den)).sum()
+
+
+def reduce_points(P: np.ndarray, weights: np.ndarray, target: int,
+                  cell: float | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+    """About `target` representatives of the weighted points P: the weighted centroids of the
+    occupied cells of a cubic grid anchored at the origin, each carrying its cell's total
+    weight. Returns (centroids, weights, cell size).
+
+    Unlike a random subsample, the reduced set follows the weighted density at the cell scale,
+    so two samplings of one surface reduced on one grid (pass the first call's cell size as
+    `cell`) give nearly the same points; a random subsample's counts fluctuate by about sqrt(n)
+    per region, which CPD reads as the surface sliding along itself. Without `cell`, the cell
+    size is searched so that the count lands between 85 % of target and target. P itself is
+    returned (cell 0) when it has no more than target points and no cell is given.
+    """
+    if cell is None and len(P) <= target:
+        return P, weights, 0.0
+
+    def cells(h):
+        _, inverse = np.unique(np.floor(P / h).astype(np.int64), axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        return int(inverse.max()) + 1, inverse
+
+    if cell is not None and cell > 0:
+        h = cell
+        count, inverse = cells(h)
+    else:
+        h = (float(np.max(P.max(0) - P.min(0))) or 1.0) / np.sqrt(target)  # count ~ 1 / h^2 on a surface
+        best = None
+        for _ in range(12):
+            count, inverse = cells(h)
+            if count <= target and (best is None or count > best[0]):
+                best = (count, inverse, h)
+            if 0.85 * target <= count <= target:
+                break
+            h *= np.sqrt(count / target) * (1.02 if count > target else 1.0)
+        while best is None:  # still above target: coarser cells until it fits (one cell at worst)
+            h *= 2.0
+            count, inverse = cells(h)
+            if count <= target:
+                best = (count, inverse, h)
+        count, inverse, h = best
+    wsum = np.bincount(inverse, weights=weights, minlength=count)
+    C = np.stack([np.bincount(inverse, weights=weights * P[:, d], minlength=count) for d in range(3)], axis=1)
+    return C / wsum[:, None], wsum, h
 
 
 def vertex_areas(V: np.ndarray, F: np.ndarray) -> np.ndarray:
@@ -153,9 +198,9 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
     stage; y_weights, x_weights: surface area of every point (vertex_areas), which makes the
     fit independent of how densely each surface is sampled (None: uniform, plain CPD);
     sigma2: the starting variance (normalised units; None: CPD's, from all pairs);
-    inducing: number k of inducing points of the field; coarse: subsample size of each
-    set in the coarse stage; neighbours: K of the truncated E-step; fine_iter: iteration cap of
-    the fine stage. Deterministic for a given seed.
+    inducing: number k of inducing points of the field; coarse: about how many grid
+    representatives of each set the coarse stage registers; neighbours: K of the
+    truncated E-step; fine_iter: iteration cap of the fine stage. Deterministic for a given seed.
     """
     Y = np.asarray(Y, dtype=np.float64)
     X = np.asarray(X, dtype=np.float64)
@@ -166,23 +211,22 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
     rng = np.random.default_rng(seed)
     pi_all = np.ones(len(Y)) if y_weights is None else np.asarray(y_weights, float) / np.mean(y_weights)
     a_all = np.ones(len(X)) if x_weights is None else np.asarray(x_weights, float) / np.mean(x_weights)
-    Yn, _, _ = _normalise(Y)
-    Xn, xmean, xscale = _normalise(X)
+    Yn, _, _ = _normalise(Y, pi_all)
+    Xn, xmean, xscale = _normalise(X, a_all)
 
-    # Coarse subsamples drawn in proportion to the points' weights: a uniform sample of each
-    # surface when the weights are areas, whose own weights are then equal.
-    ys = rng.choice(len(Yn), min(coarse, len(Yn)), replace=False, p=pi_all / pi_all.sum())
-    xs = rng.choice(len(Xn), min(coarse, len(Xn)), replace=False, p=a_all / a_all.sum())
-    C = Yn[ys[: min(inducing, len(ys))]]
+    # Coarse sets: each surface reduced on a grid, cells weighted by their area.
+    # One grid for both (both are normalised), so that what did not move reduces alike.
+    Ys, pi_s, cell = reduce_points(Yn, pi_all, coarse)
+    Xs, a_s, _ = reduce_points(Xn, a_all, coarse, cell=cell or None)
+    pi_s, a_s = pi_s / pi_s.mean(), a_s / a_s.mean()
+    C = Ys[rng.choice(len(Ys), min(inducing, len(Ys)), replace=False)] if len(Ys) > inducing else Ys
     field = _Field(C, beta)
 
-    # Coarse stage: subsamples, dense E-step.
-    Ys, Xs = Yn[ys], Xn[xs]
-    ones_y, ones_x = np.ones(len(ys)), np.ones(len(xs))
+    # Coarse stage: reduced sets, dense E-step.
     # sigma2 = mean over all pairs of |x - y|^2 / 3, from the sums (CPD's start), unless given.
     if sigma2 is None:
         sigma2 = float(((Xs * Xs).sum(1).mean() + (Ys * Ys).sum(1).mean() - 2.0 * Xs.mean(0) @ Ys.mean(0)) / 3.0)
-    T, sigma2, it, converged = _em(lambda T_, s2: _estep_dense(Xs, T_, s2, w, ones_x, ones_y), Ys, Xs,
+    T, sigma2, it, converged = _em(lambda T_, s2: _estep_dense(Xs, T_, s2, w, a_s, pi_s), Ys, Xs,
                                    field.features(Ys), field, sigma2, lam, tol, max_iter)
 
     # Fine stage: every point, E-step on the K nearest points of X.
