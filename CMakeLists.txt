@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # The segmentation core: readable without the bindings (cpp/meshseq/<stage>/).
 add_library(meshseq_core STATIC
   cpp/meshseq/mesh.cpp
+  cpp/meshseq/io/frame_cache.cpp
   cpp/meshseq/io/mesh_io.cpp
   cpp/meshseq/io/sequence_input.cpp
   cpp/meshseq/output/output_dir.cpp

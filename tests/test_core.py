@@ -47,3 +47,20 @@ def test_inputs_in_natural_order(tmp_path, clean_sequence):
     assert [f.rsplit("/", 1)[1] for f in files] == ["f1.obj", "f2.obj", "f10.obj"]
     files = _core.expand_inputs([str(tmp_path / "f*.obj")])
     assert len(files) == 3
+
+
+def test_frames_read_from_files_are_kept_within_the_budget(tmp_path, clean_sequence):
+    from conftest import write_obj
+    from meshseq.io.frames import FrameSource
+
+    for k, (V, F) in enumerate(clean_sequence.frames[:3]):
+        write_obj(tmp_path / f"f{k}.obj", V, F)
+    V0, F0 = clean_sequence.frames[0]
+    one = V0.nbytes + F0.astype(np.int32).nbytes
+    src = FrameSource(str(tmp_path), budget=one)  # room for one frame
+    a = src.mesh(0)
+    assert src.mesh(0)[0] is a[0] and not a[0].flags.writeable and src.kept_bytes == one
+    b = src.mesh(1)
+    assert src.mesh(1)[0] is not b[0] and b[0].flags.writeable  # over budget: read again
+    assert np.allclose(b[0], clean_sequence.frames[1][0], atol=1e-5)
+    assert FrameSource(str(tmp_path)).kept_bytes == 0

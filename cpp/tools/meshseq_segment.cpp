@@ -19,11 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "meshseq/io/frame_cache.h"
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/io/npy.h"
 #include "meshseq/remapping/remap.h"
@@ -130,11 +132,11 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// Reads frame k and checks it against frame 0.
-TriangleMesh frame(const std::vector<std::string>& files, std::size_t k, const TriangleMesh& f0) {
-  TriangleMesh m = read_mesh(files[k]);
-  if (m.V.size() != f0.V.size())
-    throw MeshError(files[k] + ": has " + std::to_string(m.V.size()) + " vertices, frame 0 has " +
+// Frame k of a dynamic mesh, checked against frame 0.
+std::shared_ptr<const TriangleMesh> frame(FrameCache& frames, std::size_t k, const TriangleMesh& f0) {
+  auto m = frames.get(k);
+  if (m->V.size() != f0.V.size())
+    throw MeshError(frames.name(k) + ": has " + std::to_string(m->V.size()) + " vertices, frame 0 has " +
                     std::to_string(f0.V.size()) +
                     " (a sequence whose vertex count changes needs its matching: meshseq match)");
   return m;
@@ -167,17 +169,18 @@ std::string pair_file(const std::string& dir, std::size_t i, const char* what) {
 // Steps of a matched sequence: X and D of the tracked frame-0 vertices; returns the
 // tracking into every frame when `tracks` is given.
 template <class Step>
-void tracked_steps(const std::vector<std::string>& files, const std::string& dir, const TriangleMesh& f0, Step step,
+void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMesh& f0, Step step,
                    std::vector<std::vector<int>>* tracks = nullptr) {
   std::vector<int> track(f0.V.size());
   for (std::size_t a = 0; a < track.size(); ++a) track[a] = static_cast<int>(a);
   if (tracks) tracks->push_back(track);
-  for (std::size_t i = 0; i + 1 < files.size(); ++i) {
-    const TriangleMesh fi = i == 0 ? f0 : read_mesh(files[i]);
+  for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+    const auto kept = i == 0 ? nullptr : frames.get(i);
+    const TriangleMesh& fi = i == 0 ? f0 : *kept;
     const std::vector<int> map = read_npy_int(pair_file(dir, i, "map"));
     const std::vector<Eigen::Vector3d> disp = read_npy_points(pair_file(dir, i, "displacement"));
     if (map.size() != fi.V.size() || disp.size() != fi.V.size())
-      throw MeshError(pair_file(dir, i, "map") + ": has " + std::to_string(map.size()) + " entries, " + files[i] +
+      throw MeshError(pair_file(dir, i, "map") + ": has " + std::to_string(map.size()) + " entries, " + frames.name(i) +
                       " has " + std::to_string(fi.V.size()) + " vertices");
     std::vector<Eigen::Vector3d> X(track.size()), D(track.size());
     for (std::size_t a = 0; a < track.size(); ++a) {
@@ -205,7 +208,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
     if (files.size() < 2) throw MeshError(files[0] + ": a sequence needs at least 2 frames, got 1");
     OutputDir out(o.out);
-    const TriangleMesh f0 = read_mesh(files[0]);
+    FrameCache frames(files);
+    const TriangleMesh f0 = *frames.get(0);
     const double diag = bbox_diagonal(f0.V);
     const double unit = o.absolute ? 1.0 : diag;
     Options po = o;
@@ -226,13 +230,13 @@ int main(int argc, char** argv) {
     // matching's tracking otherwise.
     auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
       if (matched) {
-        tracked_steps(files, o.matching, f0, step, tracks);
+        tracked_steps(frames, o.matching, f0, step, tracks);
         return;
       }
-      TriangleMesh prev = f0;
+      std::shared_ptr<const TriangleMesh> prev = frames.get(0);
       for (std::size_t k = 1; k < files.size(); ++k) {
-        TriangleMesh cur = frame(files, k, f0);
-        step(k - 1, prev.V, difference(cur, prev));
+        auto cur = frame(frames, k, f0);
+        step(k - 1, prev->V, difference(*cur, *prev));
         prev = std::move(cur);
       }
     };
@@ -260,17 +264,18 @@ int main(int argc, char** argv) {
         },
         matched ? &tracks : nullptr);
     if (p.relax_rounds > 0 || p.splits != 0) {
-      // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1, read
-      // again at each pass (through the tracking when matched), and the steps for the refit.
+      // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
+      // pass (through the tracking when matched; from memory while the frames fit the cache's
+      // budget), and the steps for the refit.
       const PositionsPass positions = [&](const PointsUse& use) {
         for (std::size_t k = 1; k < files.size(); ++k) {
-          const TriangleMesh m = matched ? read_mesh(files[k]) : frame(files, k, f0);
+          const auto m = matched ? frames.get(k) : frame(frames, k, f0);
           if (!matched) {
-            use(m.V);
+            use(m->V);
             continue;
           }
           std::vector<Eigen::Vector3d> X(tracks[k].size());
-          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[k][a]];
+          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m->V[tracks[k][a]];
           use(X);
         }
       };
@@ -289,7 +294,8 @@ int main(int argc, char** argv) {
 
     std::filesystem::create_directory(out.path("frames"));
     for (std::size_t k = 0; k < files.size(); ++k) {
-      const TriangleMesh m = k == 0 ? f0 : matched ? read_mesh(files[k]) : frame(files, k, f0);
+      const auto kept = k == 0 ? nullptr : matched ? frames.get(k) : frame(frames, k, f0);
+      const TriangleMesh& m = k == 0 ? f0 : *kept;
       const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "meshseq/io/frame_cache.h"
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/io/sequence_input.h"
 
@@ -89,4 +90,25 @@ TEST_CASE("Directories are listed in natural order", "[io]") {
   CHECK(natural_less("a9", "a10"));
   CHECK(!natural_less("a10", "a9"));
   CHECK_THROWS_AS(expand_inputs({(d / "*.ply").string()}), MeshError);
+}
+
+TEST_CASE("FrameCache keeps frames while they fit its budget and reads the rest again", "[io]") {
+  const auto a = write("cache_a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto b = write("cache_b.obj", "v 0 0 1\nv 1 0 1\nv 0 1 1\nf 1 2 3\n");
+  const std::size_t one = 3 * sizeof(Eigen::Vector3d) + sizeof(std::array<int, 3>);
+  FrameCache cache({a, b}, one);  // room for one frame
+  const auto first = cache.get(0);
+  CHECK(cache.get(0) == first);  // kept: the same copy
+  CHECK(cache.kept_bytes() == one);
+  const auto second = cache.get(1);
+  CHECK(second->V[0].z() == 1.0);
+  CHECK(cache.get(1) != second);  // over budget: read again, not kept
+  CHECK(cache.kept_bytes() == one);
+  std::ofstream(b) << "v 0 0 2\nv 1 0 2\nv 0 1 2\nf 1 2 3\n";
+  CHECK(cache.get(1)->V[0].z() == 2.0);
+  CHECK(cache.get(0)->V[0].z() == 0.0);
+  FrameCache none({a}, 0);
+  CHECK(none.get(0) != none.get(0));
+  CHECK(none.kept_bytes() == 0);
+  CHECK(default_frame_budget() >= (std::size_t{64} << 20));
 }

@@ -11,7 +11,7 @@
 // seg         a Segmenter that has taken every step; changed in place.
 // X0          frame-0 positions.
 // positions   positions(use) calls use(Xf) for f = 1 .. N-1 in order: the positions of the
-//             frame-0 vertices (tracked, for a registered sequence); read again at each pass.
+//             frame-0 vertices (tracked, for a registered sequence); called again at each pass.
 // steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
 // progress    progress(stage, pass): called after each pass (may be empty).
 // Returns the splits made. Memory: one frame at a time, plus per frame and cluster sums.

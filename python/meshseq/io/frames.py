@@ -1,8 +1,11 @@
 """Frames of a sequence, read one at a time.
 
-FrameSource wraps either mesh files (read on demand, so that only the frames in use are
-in memory) or (V, F) arrays given by the caller, behind one interface:
-len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32), src.name(k).
+FrameSource wraps either mesh files (read on demand) or (V, F) arrays given by the caller,
+behind one interface: len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32), src.name(k).
+Frames read from files are kept, read-only, while they fit a byte budget (default: a quarter
+of the memory available at the start, as the C++ FrameCache): the whole-sequence stage reads
+every frame at each of its passes, and a sequence that fits is then read from disk once; a
+longer one keeps its first frames and reads the rest again, so memory stays within budget.
 """
 
 from __future__ import annotations
@@ -43,10 +46,20 @@ def check_arrays(V: np.ndarray, F: np.ndarray, name: str) -> MeshArrays:
     return V, F.astype(np.int32)
 
 
-class FrameSource:
-    """The frames of a sequence: files read on demand, or arrays held by the caller."""
+def default_frame_budget() -> int:
+    """A quarter of the memory available now (at least 64 MiB): the C++ default_frame_budget."""
+    try:
+        avail = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        avail = 0
+    return max(64 << 20, avail // 4)
 
-    def __init__(self, frames: FramesLike):
+
+class FrameSource:
+    """The frames of a sequence: files read on demand (kept within `budget` bytes; None: the
+    default_frame_budget()), or arrays held by the caller."""
+
+    def __init__(self, frames: FramesLike, budget: int | None = None):
         if isinstance(frames, (str, os.PathLike)):
             frames = [frames]
         frames = list(frames)
@@ -58,6 +71,9 @@ class FrameSource:
         else:
             self.paths = None
             self._arrays = [check_arrays(f[0], f[1], f"frame {k}") for k, f in enumerate(frames)]
+        self._kept: dict[int, MeshArrays] = {}
+        self._budget = default_frame_budget() if budget is None else budget
+        self.kept_bytes = 0
 
     def __len__(self) -> int:
         return len(self.paths) if self.paths is not None else len(self._arrays)
@@ -70,6 +86,15 @@ class FrameSource:
         return self.paths[k] if self.paths is not None else self._arrays[k]
 
     def mesh(self, k: int) -> MeshArrays:
-        if self.paths is not None:
-            return read_mesh(self.paths[k])
-        return self._arrays[k]
+        """Frame k's (V, F); a kept frame's arrays are read-only (shared between calls)."""
+        if self.paths is None:
+            return self._arrays[k]
+        if k in self._kept:
+            return self._kept[k]
+        V, F = read_mesh(self.paths[k])
+        if self.kept_bytes + V.nbytes + F.nbytes <= self._budget:
+            V.setflags(write=False)
+            F.setflags(write=False)
+            self._kept[k] = (V, F)
+            self.kept_bytes += V.nbytes + F.nbytes
+        return V, F
