@@ -150,6 +150,9 @@ PYBIND11_MODULE(_core, mod) {
         r.thresholds.diag = diag;
         r.thresholds.samples = static_cast<std::size_t>(get("samples"));
         r.thresholds.moving_samples = static_cast<std::size_t>(get("moving_samples"));
+        r.thresholds.temporal = get("temporal");
+        r.thresholds.temporal_samples = static_cast<std::size_t>(get("temporal_samples"));
+        r.thresholds.registered = get("registered") != 0.0;
         r.extra = extra;
         return segmentation_json(seg, r);
       },
@@ -274,8 +277,12 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("splits", &Params::splits);
 
   py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
-      .def(py::init([](const F64& V, const I32& F) { return new ThresholdEstimator(to_mesh(V, F)); }),
-           py::arg("vertices"), py::arg("triangles"))
+      .def(py::init([](const F64& V, const I32& F, bool registered) {
+             return new ThresholdEstimator(to_mesh(V, F), registered);
+           }),
+           py::arg("vertices"), py::arg("triangles"), py::arg("registered") = false,
+           "Data-derived thresholds from frame 0 (V, F); registered: the steps come from a matching "
+           "(adds the temporal estimate of its error, docs/method.md).")
       .def(
           "add_step",
           [](ThresholdEstimator& t, const F64& X, const F64& D) {
@@ -294,6 +301,9 @@ PYBIND11_MODULE(_core, mod) {
         d["diag"] = r.diag;
         d["samples"] = r.samples;
         d["moving_samples"] = r.moving_samples;
+        d["temporal"] = r.temporal;
+        d["temporal_samples"] = r.temporal_samples;
+        d["registered"] = r.registered;
         return d;
       });
 

@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
       }
     };
     if (!o.t_static || !o.t_transf) {
-      ThresholdEstimator est(f0);
+      ThresholdEstimator est(f0, matched);
       for_steps(
           [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
             est.add_step(X, D);

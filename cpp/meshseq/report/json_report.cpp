@@ -66,8 +66,14 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"derived\": {\n";
   o << "      \"t_static\": "
     << (r.t_static_derived
-            ? json_string("max(4 x noise, 1e-5 x diagonal); noise = median |D_v - mean D of v's neighbours| = " +
-                          num(t.noise / d) + " x diagonal over " + std::to_string(t.samples) + " samples")
+            ? json_string(std::string(t.registered ? "max(4 x noise, 1.285 x temporal, 1e-5 x diagonal)"
+                                                   : "max(4 x noise, 1e-5 x diagonal)") +
+                          "; noise = median |D_v - mean D of v's neighbours| = " + num(t.noise / d) +
+                          " x diagonal over " + std::to_string(t.samples) + " samples" +
+                          (t.registered ? "; temporal = median |D_i - D_(i-1)| of a tracked vertex = " +
+                                              num(t.temporal / d) + " x diagonal over " +
+                                              std::to_string(t.temporal_samples) + " samples"
+                                        : std::string()))
             : std::string("null"))
     << ",\n";
   o << "      \"t_transf\": "

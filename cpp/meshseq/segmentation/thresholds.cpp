@@ -16,8 +16,9 @@ double quantile(std::vector<double> v, double q) {
 }
 }  // namespace
 
-ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, std::size_t sample, std::size_t reservoir)
-    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), cap_(reservoir) {
+ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, bool registered, std::size_t sample,
+                                       std::size_t reservoir)
+    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), registered_(registered), cap_(reservoir) {
   const std::size_t n = frame0.V.size();
   const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, sample));
   std::vector<int> mark(n, -1);
@@ -54,6 +55,7 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
     std::vector<int> idx(x.size());
     for (std::size_t j = 0; j < idx.size(); ++j) idx[j] = static_cast<int>(j);
     s.ring_max = residual_stats(fit_rigid(S), idx, x, y).max;
+    s.temporal = registered_ && !previous_.empty() ? (D[v] - previous_[k]).norm() : -1.0;
     // Reservoir sampling keeps the pool bounded however long the sequence.
     ++seen_;
     if (pool_.size() < cap_) {
@@ -63,6 +65,10 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
       const std::size_t j = pick(rng_);
       if (j < cap_) pool_[j] = s;
     }
+  }
+  if (registered_) {
+    previous_.resize(sample_.size());
+    for (std::size_t k = 0; k < sample_.size(); ++k) previous_[k] = D[sample_[k]];
   }
 }
 
@@ -74,7 +80,13 @@ Thresholds ThresholdEstimator::estimate() const {
   noise.reserve(pool_.size());
   for (const auto& s : pool_) noise.push_back(s.noise);
   t.noise = quantile(noise, 0.5);
-  t.t_static = std::max(4.0 * t.noise, 1e-5 * diag_);
+  t.registered = registered_;
+  std::vector<double> temporal;
+  for (const auto& s : pool_)
+    if (s.temporal >= 0.0) temporal.push_back(s.temporal);
+  t.temporal_samples = temporal.size();
+  t.temporal = quantile(temporal, 0.5);
+  t.t_static = std::max({4.0 * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
   std::vector<double> ring;
   for (const auto& s : pool_)
     if (s.motion >= t.t_static) ring.push_back(s.ring_max);

@@ -18,6 +18,17 @@
 //            articulated surface where motions meet, above it).
 //   t_transf = max(ring_p90, t_static, 1e-4 diag): never below the noise, so that noise
 //            alone does not stop a rigid cluster from growing.
+// For a registered sequence (registered = true) the displacements carry the registration's
+// error, which is smooth (it comes from CPD's field) and so escapes `noise`, but is
+// independent between pairs:
+//   temporal median over samples and consecutive steps of |D_i - D_(i-1)| of a tracked
+//            vertex: about sqrt 2 x the typical error, plus how much the motion changes
+//            from one step to the next;
+//   t_static = max(4 noise, 1.285 temporal, 1e-5 diag): 1.285 temporal is the 95th
+//            percentile of the error's length when it is Gaussian (the median of the
+//            difference of two such errors is 1.285 times smaller), so that 95 % of the
+//            vertices that do not move pass the static test.
+// ring_p90 and t_transf follow from t_static as above.
 // See docs/method.md ("Data-derived thresholds") for why these and not others.
 #pragma once
 #include <cstdint>
@@ -35,14 +46,18 @@ struct Thresholds {
   double t_transf = 0.0;
   double noise = 0.0;
   double ring_p90 = 0.0;
+  double temporal = 0.0;  // registered sequences only (0 otherwise)
   double diag = 0.0;
   std::size_t samples = 0;         // (vertex, step) samples behind noise
   std::size_t moving_samples = 0;  // of them, moving: behind ring_p90
+  std::size_t temporal_samples = 0;  // (vertex, step > 0) samples behind temporal
+  bool registered = false;
 };
 
 class ThresholdEstimator {
  public:
-  explicit ThresholdEstimator(const TriangleMesh& frame0, std::size_t sample = 2000, std::size_t reservoir = 200000);
+  explicit ThresholdEstimator(const TriangleMesh& frame0, bool registered = false, std::size_t sample = 2000,
+                              std::size_t reservoir = 200000);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   Thresholds estimate() const;
 
@@ -51,11 +66,14 @@ class ThresholdEstimator {
     double noise;     // |D_v - mean D of neighbours|
     double motion;    // |D_v|
     double ring_max;  // largest residual of the rigid fit of the 2-ring
+    double temporal;  // |D_v - D_v of the step before| (registered, steps > 0), else -1
   };
   Adjacency adj_;
   double diag_;
   std::vector<int> sample_;
   std::vector<std::vector<int>> rings_;
+  bool registered_;
+  std::vector<Eigen::Vector3d> previous_;  // per sample: D at the step before (registered)
   std::vector<Sample> pool_;
   std::size_t cap_;
   std::size_t seen_ = 0;

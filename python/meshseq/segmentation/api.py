@@ -244,7 +244,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     try:
         thresholds: dict[str, Any] = {}
         if t_static is None or t_transf is None:
-            est = _core.ThresholdEstimator(V0, F0)
+            est = _core.ThresholdEstimator(V0, F0, registered=store is not None)
             for X, D in steps("thresholds"):
                 est.add_step(X, D)
             thresholds = est.estimate()

@@ -1,0 +1,66 @@
+// Data-derived thresholds on a grid whose displacements are known noise.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "meshes.h"
+#include "meshseq/segmentation/thresholds.h"
+
+using namespace meshseq;
+
+namespace {
+// Steps of a grid that does not move, with a registration-like error: every vertex of a step
+// shares one Gaussian offset (a smooth error, sigma per coordinate), drawn anew at each step.
+std::vector<Eigen::Vector3d> shifted(std::size_t n, std::mt19937_64& rng, double sigma) {
+  std::normal_distribution<double> g(0.0, sigma);
+  const Eigen::Vector3d t(g(rng), g(rng), g(rng));
+  return std::vector<Eigen::Vector3d>(n, t);
+}
+}  // namespace
+
+TEST_CASE("Per-vertex noise sets t_static; a smooth error it cannot see does not", "[thresholds]") {
+  const TriangleMesh m = test::grid(30, 30);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 0.01);
+  ThresholdEstimator noisy(m);
+  for (int step = 0; step < 5; ++step) {
+    std::vector<Eigen::Vector3d> D(m.V.size());
+    for (auto& d : D) d = Eigen::Vector3d(g(rng), g(rng), g(rng));
+    noisy.add_step(m.V, D);
+  }
+  const Thresholds a = noisy.estimate();
+  CHECK(a.temporal == 0.0);
+  CHECK(a.t_static == Approx(4.0 * a.noise));
+  CHECK(a.noise > 0.01);  // |D_v - mean of ~6 neighbours| of sigma 0.01 per coordinate
+  CHECK(a.noise < 0.03);
+
+  ThresholdEstimator smooth(m);  // a dynamic mesh: the offsets are the motion
+  for (int step = 0; step < 5; ++step) smooth.add_step(m.V, shifted(m.V.size(), rng, 0.01));
+  CHECK(smooth.estimate().noise == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("A registered sequence's error, independent between pairs, sets t_static from the steps", "[thresholds]") {
+  const TriangleMesh m = test::grid(20, 20);
+  std::mt19937_64 rng(5);
+  const double sigma = 0.01;
+  ThresholdEstimator est(m, /*registered=*/true);
+  std::vector<double> lengths;
+  for (int step = 0; step < 400; ++step) {
+    const auto D = shifted(m.V.size(), rng, sigma);
+    lengths.push_back(D[0].norm());
+    est.add_step(m.V, D);
+  }
+  const Thresholds t = est.estimate();
+  CHECK(t.registered);
+  CHECK(t.noise == Approx(0.0).margin(1e-12));
+  // The median of |e_i - e_(i-1)| for Gaussian e of sigma per coordinate: 1.538 sqrt 2 sigma.
+  CHECK(t.temporal == Approx(1.538 * std::sqrt(2.0) * sigma).epsilon(0.1));
+  CHECK(t.t_static == Approx(1.285 * t.temporal));
+  // ... so that about 95 % of the still steps pass the static test.
+  const double passed =
+      static_cast<double>(std::count_if(lengths.begin(), lengths.end(), [&](double x) { return x < t.t_static; })) /
+      static_cast<double>(lengths.size());
+  CHECK(passed > 0.90);
+  CHECK(passed < 0.99);
+  CHECK(t.t_transf >= t.t_static);
+}
