@@ -1,7 +1,10 @@
 """The C++ core through its bindings: Horn fits, I/O order, adjusted Rand index."""
 
+import os
+
 import meshseq
 import numpy as np
+import pytest
 from meshseq import _core
 
 
@@ -49,18 +52,28 @@ def test_inputs_in_natural_order(tmp_path, clean_sequence):
     assert len(files) == 3
 
 
-def test_frames_read_from_files_are_kept_within_the_budget(tmp_path, clean_sequence):
+def test_frames_are_parsed_once_then_read_from_their_copies(tmp_path, clean_sequence):
     from conftest import write_obj
     from meshseq.io.frames import FrameSource
 
     for k, (V, F) in enumerate(clean_sequence.frames[:3]):
         write_obj(tmp_path / f"f{k}.obj", V, F)
     V0, F0 = clean_sequence.frames[0]
-    one = V0.nbytes + F0.astype(np.int32).nbytes
-    src = FrameSource(str(tmp_path), budget=one)  # room for one frame
+    one = V0.nbytes + F0.astype(np.int32).nbytes + 256
+    src = FrameSource(str(tmp_path), budget=one)  # room for one copy
     a = src.mesh(0)
-    assert src.mesh(0)[0] is a[0] and not a[0].flags.writeable and src.kept_bytes == one
     b = src.mesh(1)
-    assert src.mesh(1)[0] is not b[0] and b[0].flags.writeable  # over budget: read again
+    assert src.copied_bytes == one  # the second did not fit
+    (tmp_path / "f0.obj").write_text("garbage\n")  # frame 0 now comes from its copy ...
+    (tmp_path / "f1.obj").write_text("garbage\n")  # ... frame 1 is parsed again
+    again = src.mesh(0)
+    assert np.array_equal(again[0], a[0]) and np.array_equal(again[1], a[1])
     assert np.allclose(b[0], clean_sequence.frames[1][0], atol=1e-5)
-    assert FrameSource(str(tmp_path)).kept_bytes == 0
+    with pytest.raises(meshseq.MeshError, match="f1.obj"):
+        src.mesh(1)
+    folder = src._folder.name
+    del src
+    import gc
+
+    gc.collect()
+    assert not os.path.exists(folder)  # the copies go with the source

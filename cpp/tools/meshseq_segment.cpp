@@ -19,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -133,10 +132,10 @@ Options parse(int argc, char** argv) {
 }
 
 // Frame k of a dynamic mesh, checked against frame 0.
-std::shared_ptr<const TriangleMesh> frame(FrameCache& frames, std::size_t k, const TriangleMesh& f0) {
-  auto m = frames.get(k);
-  if (m->V.size() != f0.V.size())
-    throw MeshError(frames.name(k) + ": has " + std::to_string(m->V.size()) + " vertices, frame 0 has " +
+TriangleMesh frame(FrameCache& frames, std::size_t k, const TriangleMesh& f0) {
+  TriangleMesh m = frames.get(k);
+  if (m.V.size() != f0.V.size())
+    throw MeshError(frames.name(k) + ": has " + std::to_string(m.V.size()) + " vertices, frame 0 has " +
                     std::to_string(f0.V.size()) +
                     " (a sequence whose vertex count changes needs its matching: meshseq match)");
   return m;
@@ -175,8 +174,7 @@ void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMes
   for (std::size_t a = 0; a < track.size(); ++a) track[a] = static_cast<int>(a);
   if (tracks) tracks->push_back(track);
   for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
-    const auto kept = i == 0 ? nullptr : frames.get(i);
-    const TriangleMesh& fi = i == 0 ? f0 : *kept;
+    const TriangleMesh fi = i == 0 ? f0 : frames.get(i);
     const std::vector<int> map = read_npy_int(pair_file(dir, i, "map"));
     const std::vector<Eigen::Vector3d> disp = read_npy_points(pair_file(dir, i, "displacement"));
     if (map.size() != fi.V.size() || disp.size() != fi.V.size())
@@ -209,7 +207,7 @@ int main(int argc, char** argv) {
     if (files.size() < 2) throw MeshError(files[0] + ": a sequence needs at least 2 frames, got 1");
     OutputDir out(o.out);
     FrameCache frames(files);
-    const TriangleMesh f0 = *frames.get(0);
+    const TriangleMesh f0 = frames.get(0);
     const double diag = bbox_diagonal(f0.V);
     const double unit = o.absolute ? 1.0 : diag;
     Options po = o;
@@ -233,10 +231,10 @@ int main(int argc, char** argv) {
         tracked_steps(frames, o.matching, f0, step, tracks);
         return;
       }
-      std::shared_ptr<const TriangleMesh> prev = frames.get(0);
+      TriangleMesh prev = f0;
       for (std::size_t k = 1; k < files.size(); ++k) {
-        auto cur = frame(frames, k, f0);
-        step(k - 1, prev->V, difference(*cur, *prev));
+        TriangleMesh cur = frame(frames, k, f0);
+        step(k - 1, prev.V, difference(cur, prev));
         prev = std::move(cur);
       }
     };
@@ -265,17 +263,17 @@ int main(int argc, char** argv) {
         matched ? &tracks : nullptr);
     if (p.relax_rounds > 0 || p.splits != 0) {
       // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
-      // pass (through the tracking when matched; from memory while the frames fit the cache's
-      // budget), and the steps for the refit.
+      // pass (through the tracking when matched; from the cache's binary copies, not parsed
+      // again), and the steps for the refit.
       const PositionsPass positions = [&](const PointsUse& use) {
         for (std::size_t k = 1; k < files.size(); ++k) {
-          const auto m = matched ? frames.get(k) : frame(frames, k, f0);
+          const TriangleMesh m = matched ? frames.get(k) : frame(frames, k, f0);
           if (!matched) {
-            use(m->V);
+            use(m.V);
             continue;
           }
           std::vector<Eigen::Vector3d> X(tracks[k].size());
-          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m->V[tracks[k][a]];
+          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[k][a]];
           use(X);
         }
       };
@@ -294,8 +292,7 @@ int main(int argc, char** argv) {
 
     std::filesystem::create_directory(out.path("frames"));
     for (std::size_t k = 0; k < files.size(); ++k) {
-      const auto kept = k == 0 ? nullptr : matched ? frames.get(k) : frame(frames, k, f0);
-      const TriangleMesh& m = k == 0 ? f0 : *kept;
+      const TriangleMesh m = k == 0 ? f0 : matched ? frames.get(k) : frame(frames, k, f0);
       const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);

@@ -92,23 +92,30 @@ TEST_CASE("Directories are listed in natural order", "[io]") {
   CHECK_THROWS_AS(expand_inputs({(d / "*.ply").string()}), MeshError);
 }
 
-TEST_CASE("FrameCache keeps frames while they fit its budget and reads the rest again", "[io]") {
+TEST_CASE("FrameCache parses a file once and reads its binary copy after", "[io]") {
   const auto a = write("cache_a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   const auto b = write("cache_b.obj", "v 0 0 1\nv 1 0 1\nv 0 1 1\nf 1 2 3\n");
-  const std::size_t one = 3 * sizeof(Eigen::Vector3d) + sizeof(std::array<int, 3>);
-  FrameCache cache({a, b}, one);  // room for one frame
-  const auto first = cache.get(0);
-  CHECK(cache.get(0) == first);  // kept: the same copy
-  CHECK(cache.kept_bytes() == one);
-  const auto second = cache.get(1);
-  CHECK(second->V[0].z() == 1.0);
-  CHECK(cache.get(1) != second);  // over budget: read again, not kept
-  CHECK(cache.kept_bytes() == one);
-  std::ofstream(b) << "v 0 0 2\nv 1 0 2\nv 0 1 2\nf 1 2 3\n";
-  CHECK(cache.get(1)->V[0].z() == 2.0);
-  CHECK(cache.get(0)->V[0].z() == 0.0);
+  const std::size_t one = 16 + 3 * sizeof(Eigen::Vector3d) + sizeof(std::array<int, 3>);
+  fs::path folder;
+  {
+    FrameCache cache({a, b}, one);  // room for one copy
+    CHECK(cache.get(0).V[1].x() == 1.0);
+    CHECK(cache.copied_bytes() == one);
+    CHECK(cache.get(1).V[0].z() == 1.0);
+    CHECK(cache.copied_bytes() == one);  // over budget: not copied
+    // Change both files: the copied frame is read from its copy, the other parsed again.
+    std::ofstream(a) << "v 5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    std::ofstream(b) << "v 0 0 2\nv 1 0 2\nv 0 1 2\nf 1 2 3\n";
+    const TriangleMesh m = cache.get(0);
+    CHECK(m.V[0].x() == 0.0);
+    CHECK(m.F.size() == 1);
+    CHECK(m.F[0][2] == 2);
+    CHECK(cache.get(1).V[0].z() == 2.0);
+    folder = cache.folder();
+    CHECK(fs::exists(folder));
+  }
+  CHECK_FALSE(fs::exists(folder));  // the copies go with the cache
   FrameCache none({a}, 0);
-  CHECK(none.get(0) != none.get(0));
-  CHECK(none.kept_bytes() == 0);
-  CHECK(default_frame_budget() >= (std::size_t{64} << 20));
+  CHECK(none.get(0).V[0].x() == 5.0);
+  CHECK(none.copied_bytes() == 0);
 }

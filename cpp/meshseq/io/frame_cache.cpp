@@ -1,30 +1,76 @@
 #include "meshseq/io/frame_cache.h"
 
-#include <algorithm>
-
-#include <unistd.h>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <system_error>
 
 namespace meshseq {
 
-std::size_t default_frame_budget() {
-  constexpr std::size_t floor = std::size_t{64} << 20;
-  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
-  const long page = ::sysconf(_SC_PAGESIZE);
-  if (pages <= 0 || page <= 0) return floor;
-  return std::max(floor, static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 4);
+namespace fs = std::filesystem;
+
+std::size_t default_copy_budget() {
+  std::error_code ec;
+  const fs::space_info s = fs::space(fs::temp_directory_path(ec), ec);
+  return ec ? 0 : static_cast<std::size_t>(s.available / 4);
 }
 
 FrameCache::FrameCache(std::vector<std::string> files, std::size_t budget)
-    : files_(std::move(files)), kept_(files_.size()), budget_(budget) {}
+    : files_(std::move(files)), copied_(files_.size(), 0), budget_(budget) {}
 
-std::shared_ptr<const TriangleMesh> FrameCache::get(std::size_t k) {
-  if (kept_.at(k)) return kept_[k];
-  auto m = std::make_shared<const TriangleMesh>(read_mesh(files_[k]));
-  const std::size_t bytes = m->V.size() * sizeof(m->V[0]) + m->F.size() * sizeof(m->F[0]);
-  if (used_ + bytes <= budget_) {
-    kept_[k] = m;
-    used_ += bytes;
+FrameCache::~FrameCache() {
+  if (dir_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+fs::path FrameCache::copy_path(std::size_t k) const { return dir_ / ("frame_" + std::to_string(k) + ".bin"); }
+
+// Layout: two uint64 (vertex and triangle counts), the doubles of V, the ints of F.
+void FrameCache::copy(std::size_t k, const TriangleMesh& m) {
+  const std::size_t bytes = 16 + m.V.size() * sizeof(m.V[0]) + m.F.size() * sizeof(m.F[0]);
+  if (used_ + bytes > budget_) return;
+  std::error_code ec;
+  if (dir_.empty()) {
+    std::random_device rd;
+    const fs::path d = fs::temp_directory_path(ec) / ("meshseq-frames-" + std::to_string(rd()) + std::to_string(rd()));
+    if (ec || !fs::create_directory(d, ec) || ec) return;
+    dir_ = d;
   }
+  const fs::path p = copy_path(k);
+  std::FILE* f = std::fopen(p.c_str(), "wb");
+  if (!f) return;
+  const std::uint64_t head[2] = {m.V.size(), m.F.size()};
+  bool ok = std::fwrite(head, sizeof head, 1, f) == 1;
+  ok = ok && (m.V.empty() || std::fwrite(m.V.data(), sizeof(m.V[0]), m.V.size(), f) == m.V.size());
+  ok = ok && (m.F.empty() || std::fwrite(m.F.data(), sizeof(m.F[0]), m.F.size(), f) == m.F.size());
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok) {  // a full disk: parse this frame again next time
+    fs::remove(p, ec);
+    return;
+  }
+  copied_[k] = 1;
+  used_ += bytes;
+}
+
+TriangleMesh FrameCache::get(std::size_t k) {
+  if (copied_.at(k)) {
+    TriangleMesh m;
+    std::FILE* f = std::fopen(copy_path(k).c_str(), "rb");
+    std::uint64_t head[2] = {0, 0};
+    bool ok = f && std::fread(head, sizeof head, 1, f) == 1;
+    if (ok) {
+      m.V.resize(head[0]);
+      m.F.resize(head[1]);
+      ok = (m.V.empty() || std::fread(m.V.data(), sizeof(m.V[0]), m.V.size(), f) == m.V.size()) &&
+           (m.F.empty() || std::fread(m.F.data(), sizeof(m.F[0]), m.F.size(), f) == m.F.size());
+    }
+    if (f) std::fclose(f);
+    if (ok) return m;
+    copied_[k] = 0;  // the copy went missing: parse the file again
+  }
+  TriangleMesh m = read_mesh(files_[k]);
+  copy(k, m);
   return m;
 }
 

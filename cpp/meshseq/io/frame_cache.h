@@ -1,19 +1,18 @@
-// FrameCache: the frames of a sequence read from their files once, and kept in memory while
-// they fit a byte budget.
+// FrameCache: the frames of a sequence parsed once; later reads come from a binary copy on disk.
 //
 // The whole-sequence stage reads every frame at each of its passes (about 25 on the horse
-// gallop); from OBJ files that reading is most of the run. A sequence that fits the budget is
-// read from disk once; a longer one keeps its first frames and reads the others again at each
-// pass, so memory never passes the budget, whatever the frame count.
+// gallop); parsing OBJ text at each pass was most of the run. Memory stays at the frames in
+// use (method notes: two frames at a time): the copies are files in a private temporary folder,
+// removed with the cache, at most `budget` bytes of them; frames past the budget are parsed again.
 //
-// Construction  files: the frame paths in order; budget: bytes the kept frames may take
-//               (default_frame_budget() when not given).
-// get(k)        the mesh of files[k]: the kept copy, or a fresh read (kept if it fits).
+// Construction  files: the frame paths in order; budget: bytes the copies may take on disk
+//               (default_copy_budget(): a quarter of the free space of the temporary folder).
+// get(k)        the mesh of files[k]: read from its copy, or parsed (and copied if it fits).
 //               Throws MeshError as read_mesh.
-// kept_bytes()  what the kept frames take.
+// copied_bytes() what the copies take; folder() where they are (empty before the first).
 #pragma once
 #include <cstddef>
-#include <memory>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,23 +20,28 @@
 
 namespace meshseq {
 
-// A quarter of the memory available when called (Linux: sysconf), at least 64 MiB: room for
-// the rest of the run and for other programs, documented in docs/method.md.
-std::size_t default_frame_budget();
+std::size_t default_copy_budget();
 
 class FrameCache {
  public:
-  explicit FrameCache(std::vector<std::string> files, std::size_t budget = default_frame_budget());
-  std::shared_ptr<const TriangleMesh> get(std::size_t k);
+  explicit FrameCache(std::vector<std::string> files, std::size_t budget = default_copy_budget());
+  ~FrameCache();
+  FrameCache(const FrameCache&) = delete;
+  FrameCache& operator=(const FrameCache&) = delete;
+  TriangleMesh get(std::size_t k);
   std::size_t size() const { return files_.size(); }
   const std::string& name(std::size_t k) const { return files_.at(k); }
-  std::size_t kept_bytes() const { return used_; }
+  std::size_t copied_bytes() const { return used_; }
+  const std::filesystem::path& folder() const { return dir_; }
 
  private:
   std::vector<std::string> files_;
-  std::vector<std::shared_ptr<const TriangleMesh>> kept_;
+  std::vector<char> copied_;
+  std::filesystem::path dir_;  // empty until the first copy
   std::size_t budget_;
   std::size_t used_ = 0;
+  std::filesystem::path copy_path(std::size_t k) const;
+  void copy(std::size_t k, const TriangleMesh& m);
 };
 
 }  // namespace meshseq

@@ -2,10 +2,12 @@
 
 FrameSource wraps either mesh files (read on demand) or (V, F) arrays given by the caller,
 behind one interface: len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32), src.name(k).
-Frames read from files are kept, read-only, while they fit a byte budget (default: a quarter
-of the memory available at the start, as the C++ FrameCache): the whole-sequence stage reads
-every frame at each of its passes, and a sequence that fits is then read from disk once; a
-longer one keeps its first frames and reads the rest again, so memory stays within budget.
+A file is parsed once: its arrays are then copied, as .npy files, to a private temporary folder
+(removed with the source), and later reads load the copy. The whole-sequence stage reads every
+frame at each of its passes, and parsing OBJ text each time was most of the run; memory still
+holds only the frames in use (method notes: two frames at a time). The copies take at most
+`budget` bytes (default: a quarter of the free space of the temporary folder, as the C++
+FrameCache); frames past it are parsed again.
 """
 
 from __future__ import annotations
@@ -46,18 +48,20 @@ def check_arrays(V: np.ndarray, F: np.ndarray, name: str) -> MeshArrays:
     return V, F.astype(np.int32)
 
 
-def default_frame_budget() -> int:
-    """A quarter of the memory available now (at least 64 MiB): the C++ default_frame_budget."""
+def default_copy_budget() -> int:
+    """A quarter of the free space of the temporary folder: the C++ default_copy_budget."""
+    import shutil
+    import tempfile
+
     try:
-        avail = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):
-        avail = 0
-    return max(64 << 20, avail // 4)
+        return shutil.disk_usage(tempfile.gettempdir()).free // 4
+    except OSError:
+        return 0
 
 
 class FrameSource:
-    """The frames of a sequence: files read on demand (kept within `budget` bytes; None: the
-    default_frame_budget()), or arrays held by the caller."""
+    """The frames of a sequence: files read on demand (copied in binary within `budget` bytes
+    on disk; None: default_copy_budget()), or arrays held by the caller."""
 
     def __init__(self, frames: FramesLike, budget: int | None = None):
         if isinstance(frames, (str, os.PathLike)):
@@ -71,9 +75,10 @@ class FrameSource:
         else:
             self.paths = None
             self._arrays = [check_arrays(f[0], f[1], f"frame {k}") for k, f in enumerate(frames)]
-        self._kept: dict[int, MeshArrays] = {}
-        self._budget = default_frame_budget() if budget is None else budget
-        self.kept_bytes = 0
+        self._copies: dict[int, tuple[str, str]] = {}
+        self._folder = None  # tempfile.TemporaryDirectory, made at the first copy
+        self._budget = default_copy_budget() if budget is None else budget
+        self.copied_bytes = 0
 
     def __len__(self) -> int:
         return len(self.paths) if self.paths is not None else len(self._arrays)
@@ -86,15 +91,32 @@ class FrameSource:
         return self.paths[k] if self.paths is not None else self._arrays[k]
 
     def mesh(self, k: int) -> MeshArrays:
-        """Frame k's (V, F); a kept frame's arrays are read-only (shared between calls)."""
+        """Frame k's (V, F)."""
         if self.paths is None:
             return self._arrays[k]
-        if k in self._kept:
-            return self._kept[k]
+        if k in self._copies:
+            try:
+                return np.load(self._copies[k][0]), np.load(self._copies[k][1])
+            except OSError:  # the copy went missing: parse the file again
+                del self._copies[k]
         V, F = read_mesh(self.paths[k])
-        if self.kept_bytes + V.nbytes + F.nbytes <= self._budget:
-            V.setflags(write=False)
-            F.setflags(write=False)
-            self._kept[k] = (V, F)
-            self.kept_bytes += V.nbytes + F.nbytes
+        self._copy(k, V, F)
         return V, F
+
+    def _copy(self, k: int, V: np.ndarray, F: np.ndarray) -> None:
+        import tempfile
+
+        bytes_ = V.nbytes + F.nbytes + 256  # 128-byte .npy headers
+        if self.copied_bytes + bytes_ > self._budget:
+            return
+        try:
+            if self._folder is None:
+                self._folder = tempfile.TemporaryDirectory(prefix="meshseq-frames-")
+            pv = os.path.join(self._folder.name, f"frame_{k}.V.npy")
+            pf = os.path.join(self._folder.name, f"frame_{k}.F.npy")
+            np.save(pv, V)
+            np.save(pf, F)
+        except OSError:  # a full disk: parse this frame again next time
+            return
+        self._copies[k] = (pv, pf)
+        self.copied_bytes += bytes_
