@@ -18,7 +18,7 @@ std::vector<Eigen::Vector3d> shifted(std::size_t n, std::mt19937_64& rng, double
 }
 }  // namespace
 
-TEST_CASE("Per-vertex noise sets t_static; a smooth error it cannot see does not", "[thresholds]") {
+TEST_CASE("Per-vertex noise sets t_static, a smooth error it cannot see does not", "[thresholds]") {
   const TriangleMesh m = test::grid(30, 30);
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 0.01);
