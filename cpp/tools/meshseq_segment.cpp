@@ -49,7 +49,7 @@ struct Options {
   std::string matching;
   int neighbours = 3;
   double min_cluster = 0.03;
-  std::optional<int> relax_rounds;  // default: 2 for a dynamic mesh, 0 with a matching (tracking drifts)
+  std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
   std::optional<int> splits;         // default: -1 (until none pays) for a dynamic mesh, 0 with a matching
   bool quiet = false;
 };
@@ -222,7 +222,7 @@ int main(int argc, char** argv) {
     p.error = parse_error_type(o.error);
     p.neighbours = o.neighbours;
     p.min_cluster = o.min_cluster;
-    p.relax_rounds = o.relax_rounds ? *o.relax_rounds : matched ? 0 : 2;
+    p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
     p.splits = o.splits ? *o.splits : matched ? 0 : -1;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.
@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
       };
       finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
         if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
-      });
+      }, matched);
       if (!po.quiet) std::fprintf(stderr, "\n");
     }
     const std::vector<int> labels = seg.labels();

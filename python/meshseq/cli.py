@@ -50,8 +50,8 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--min-cluster", type=_fraction, default=0.03,
                    help="clusters under this fraction of the vertices are merged (default 0.03)")
     p.add_argument("--relax-rounds", type=int, default=None,
-                   help="rounds of boundary relaxation over the whole sequence (default: 2 for a dynamic mesh, "
-                        "0 for a registered sequence; 0 keeps the per-step boundaries)")
+                   help="rounds of boundary relaxation over the whole sequence (default 2; a registered sequence "
+                        "relaxes on every step's motion; 0 keeps the per-step boundaries)")
     p.add_argument("--splits", type=int, default=None,
                    help="most whole-sequence splits after the relaxation: a cluster whose pieces drift apart by more "
                         "than t_transf over the sequence, when the split gains more than the cheapest merge would "

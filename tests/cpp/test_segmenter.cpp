@@ -114,3 +114,63 @@ TEST_CASE("Sequence relaxation moves a misplaced boundary column back", "[relaxa
   CHECK(relax.end_round() == 3);  // the three vertices of column x = 5
   for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(relax.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
 }
+
+namespace {
+// The strip of the test above: x <= 5 still, x > 5 turns about the line x = 5 a little more
+// every frame; frames 0 .. 4.
+std::vector<std::vector<Eigen::Vector3d>> turning_frames(const TriangleMesh& m) {
+  std::vector<std::vector<Eigen::Vector3d>> frames{m.V};
+  for (int f = 1; f <= 4; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.15 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X)
+      if (x.x() > 5.0) {
+        const Eigen::Vector3d c(5, x.y(), 0);
+        x = R * (x - c) + c;
+      }
+    frames.push_back(X);
+  }
+  return frames;
+}
+}  // namespace
+
+TEST_CASE("Sequence relaxation over steps ignores drift that positions since frame 0 carry", "[relaxation]") {
+  const TriangleMesh m = strip(10, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() > 4.0 ? 1 : 0;  // column x = 5 misplaced
+  const std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}};
+  const auto frames = turning_frames(m);
+  // A tracking that drifts: every frame, column x = 5 lies 0.2 further along -z, as if it
+  // turned with x > 5; each step's own displacement is right.
+  std::vector<std::vector<Eigen::Vector3d>> tracked = frames;
+  for (std::size_t f = 1; f < tracked.size(); ++f)
+    for (std::size_t v = 0; v < m.V.size(); ++v)
+      if (m.V[v].x() == 5.0) tracked[f][v].z() -= 0.2 * static_cast<double>(f);
+  SequenceRelaxation by_frames(Adjacency(m.V.size(), m.F), labels, kinds, m.V);
+  SequenceRelaxation by_steps(Adjacency(m.V.size(), m.F), labels, kinds, m.V);
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    by_frames.add_frame(tracked[f]);
+    std::vector<Eigen::Vector3d> Y = tracked[f - 1];  // the step's displacement, without the drift
+    for (std::size_t v = 0; v < m.V.size(); ++v) Y[v] += frames[f][v] - frames[f - 1][v];
+    by_steps.add_pair(tracked[f - 1], Y);
+  }
+  by_frames.end_round();
+  CHECK(by_steps.end_round() == 3);
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    CHECK(by_steps.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
+    if (m.V[v].x() == 5.0) CHECK(by_frames.labels()[v] == 1);  // the drift kept it on the wrong side
+  }
+}
+
+TEST_CASE("Sequence relaxation takes no vertex from a cluster at the minimum size", "[relaxation]") {
+  const TriangleMesh m = strip(10, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() > 4.0 ? 1 : 0;
+  const std::size_t ones = static_cast<std::size_t>(std::count(labels.begin(), labels.end(), 1));
+  SequenceRelaxation relax(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::static_}, {1, ClusterKind::rigid}},
+                           m.V, 3, ones);
+  const auto frames = turning_frames(m);
+  for (std::size_t f = 1; f < frames.size(); ++f) relax.add_frame(frames[f]);
+  CHECK(relax.end_round() == 0);
+  CHECK(relax.labels() == labels);
+}

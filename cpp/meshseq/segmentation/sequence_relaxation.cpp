@@ -1,6 +1,8 @@
 #include "meshseq/segmentation/sequence_relaxation.h"
 
 #include <algorithm>
+#include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "meshseq/segmentation/boundary_relaxation.h"
@@ -9,8 +11,9 @@ namespace meshseq {
 
 SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> labels,
                                        std::map<int, ClusterKind> kind_of, const std::vector<Eigen::Vector3d>& X0,
-                                       int band)
-    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), band_(band) {
+                                       int band, std::size_t min_size)
+    : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), band_(band),
+      min_size_(min_size) {
   prepare_band();
 }
 
@@ -40,10 +43,18 @@ void SequenceRelaxation::prepare_band() {
   }
 }
 
-void SequenceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
-  if (Xf.size() != labels_.size()) throw std::invalid_argument("SequenceRelaxation: one position per frame-0 vertex");
+void SequenceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf) { add(frame0_, Xf); }
+
+void SequenceRelaxation::add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B) {
+  if (A.size() != labels_.size()) throw std::invalid_argument("SequenceRelaxation: one position per frame-0 vertex");
+  add(CentredPoints(A), B);
+}
+
+// Every cluster's motion from `from` to `to` (both in from's reference), and the band's costs.
+void SequenceRelaxation::add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to) {
+  if (to.size() != labels_.size()) throw std::invalid_argument("SequenceRelaxation: one position per frame-0 vertex");
   std::map<int, FitSums> sums;
-  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
+  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(from.points[v], from(to[v]));
   std::map<int, Motion> m;
   for (const auto& [id, S] : sums) {
     const auto k = kind_of_.find(id);
@@ -51,8 +62,8 @@ void SequenceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
   }
   for (std::size_t k = 0; k < band_vertices_.size(); ++k) {
     const int v = band_vertices_[k];
-    const Eigen::Vector3d y = frame0_(Xf[v]);
-    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(frame0_.points[v]) - y).squaredNorm();
+    const Eigen::Vector3d y = from(to[v]);
+    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(from.points[v]) - y).squaredNorm();
   }
 }
 
@@ -65,9 +76,13 @@ std::size_t SequenceRelaxation::end_round() {
     return -1.0;
   };
   const std::vector<int> before = labels_;
+  // A cluster of at least min_size does not give vertices away below it (the min_cluster rule).
+  std::map<int, std::size_t> size;
+  for (int l : labels_) ++size[l];
   for (bool moved = true; moved;) {
     moved = false;
     for (int v : band_vertices_) {
+      if (size[labels_[v]] <= min_size_ && min_size_ > 0) continue;
       const double own = cost(v, labels_[v]);
       int best = labels_[v];
       double best_c = own;
@@ -81,6 +96,8 @@ std::size_t SequenceRelaxation::end_round() {
         }
       }
       if (best != labels_[v]) {
+        --size[labels_[v]];
+        ++size[best];
         labels_[v] = best;
         moved = true;
       }
@@ -95,10 +112,54 @@ std::size_t SequenceRelaxation::end_round() {
   std::sort(changed.begin(), changed.end());
   changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
   if (!changed.empty()) reconnect(adj_, labels_, changed, [](int, const std::vector<int>&) { return true; });
+  if (!changed.empty()) dissolve_shrunk(before);
   std::size_t count = 0;
   for (std::size_t v = 0; v < labels_.size(); ++v) count += labels_[v] != before[v];
   prepare_band();
   return count;
+}
+
+// Clusters that were at least min_size before the round and are smaller now (pieces cut off by
+// the reassignment rejoined other clusters) give their vertices, ring by ring from their
+// border, to the adjacent kept cluster of lowest cost.
+void SequenceRelaxation::dissolve_shrunk(const std::vector<int>& before) {
+  std::map<int, std::size_t> was, now;
+  for (int l : before) ++was[l];
+  for (int l : labels_) ++now[l];
+  std::set<int> gone;
+  for (const auto& [id, n] : now)
+    if (n < min_size_ && was[id] >= min_size_ && n < was[id]) gone.insert(id);
+  if (gone.empty()) return;
+  std::vector<int> slot(labels_.size(), -1);
+  for (std::size_t k = 0; k < band_vertices_.size(); ++k) slot[band_vertices_[k]] = static_cast<int>(k);
+  auto cost = [&](int v, int id) {
+    if (slot[v] >= 0)
+      for (const auto& [l, c] : costs_[slot[v]])
+        if (l == id) return c;
+    return std::numeric_limits<double>::infinity();  // not scored: any scored cluster first
+  };
+  for (bool left = true; left;) {
+    left = false;
+    std::vector<std::pair<int, int>> moves;
+    for (std::size_t v = 0; v < labels_.size(); ++v) {
+      if (!gone.count(labels_[v])) continue;
+      int best = -1;
+      double best_c = 0.0;
+      for (int u : adj_.neighbours(static_cast<int>(v))) {
+        const int l = labels_[u];
+        if (gone.count(l)) continue;
+        const double c = cost(static_cast<int>(v), l);
+        if (best < 0 || c < best_c) {
+          best = l;
+          best_c = c;
+        }
+      }
+      if (best >= 0) moves.emplace_back(static_cast<int>(v), best);
+      else left = true;
+    }
+    for (const auto& [v, l] : moves) labels_[v] = l;
+    if (moves.empty()) break;  // a whole component of dissolved clusters: leave it
+  }
 }
 
 }  // namespace meshseq

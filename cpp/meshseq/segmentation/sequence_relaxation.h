@@ -7,14 +7,21 @@
 // frame f (by its kind's model: identity, rigid or uniaxial stretch) tells them apart.
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
-//               kind_of (cluster id -> kind), X0 (frame-0 positions).
-// A round is one pass over frames 1 .. N-1:
+//               kind_of (cluster id -> kind), X0 (frame-0 positions), band (rings around
+//               the boundaries that may move), min_size (smallest cluster kept, in vertices).
+// A round is one pass over frames 1 .. N-1, or over the steps:
 //   add_frame(Xf)  fits every cluster's motion frame 0 -> f, then adds, for every vertex within
 //              `band` rings of a boundary, its squared residual under the motion of every
 //              cluster within `band` rings of it;
+//   add_pair(A, B) the same for the motion A -> B of any pair of positions of the frame-0
+//              vertices: a step (X, X + D) of a registered sequence, whose positions since
+//              frame 0 drift with the tracking while each step's displacement does not;
 //   end_round()  reassigns in memory: a vertex takes an adjacent cluster whose total is lower
 //              than its own by more than 1e-9 of it, repeatedly, while anything moves; pieces
-//              cut off from their cluster rejoin the neighbour they share most edges with.
+//              cut off from their cluster rejoin the neighbour they share most edges with. A
+//              cluster gives no vertex away once down to min_size (the min_cluster rule); one
+//              that still ends below it (cut pieces) is dissolved, its vertices going to the
+//              adjacent cluster that explains them best.
 //              Returns the number of vertices that changed cluster.
 // Xf are the positions at frame f of the frame-0 vertices (tracked positions for a registered
 // sequence). Memory: the band's scores (one frame's motions at a time).
@@ -31,8 +38,9 @@ namespace meshseq {
 class SequenceRelaxation {
  public:
   SequenceRelaxation(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
-                     const std::vector<Eigen::Vector3d>& X0, int band = 3);
+                     const std::vector<Eigen::Vector3d>& X0, int band = 3, std::size_t min_size = 0);
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
+  void add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B);
   std::size_t end_round();
   const std::vector<int>& labels() const { return labels_; }
 
@@ -42,9 +50,12 @@ class SequenceRelaxation {
   std::map<int, ClusterKind> kind_of_;
   CentredPoints frame0_;  // frame-0 positions, the reference of every fit
   int band_;
+  std::size_t min_size_;
   std::vector<int> band_vertices_;
   std::vector<std::vector<std::pair<int, double>>> costs_;  // per band vertex: (cluster, total)
   void prepare_band();
+  void add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to);
+  void dissolve_shrunk(const std::vector<int>& before);
 };
 
 }  // namespace meshseq

@@ -18,19 +18,28 @@ std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
-                                       const PassProgress& progress) {
+                                       const PassProgress& progress, bool registered) {
   const Params& p = seg.params();
   int passes = 0;
   auto tick = [&](const char* stage) {
     if (progress) progress(stage, ++passes);
   };
   bool changed = false;
+  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(X0.size())));
   auto relax = [&] {
     if (p.relax_rounds <= 0) return;
-    SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0);
+    SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0, 3, min_size);
     std::size_t moved = 0;
     for (int round = 0; round < p.relax_rounds; ++round) {
-      positions([&](const std::vector<Eigen::Vector3d>& X) { r.add_frame(X); });
+      if (registered) {
+        steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+          std::vector<Eigen::Vector3d> Y(X.size());
+          for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+          r.add_pair(X, Y);
+        });
+      } else {
+        positions([&](const std::vector<Eigen::Vector3d>& X) { r.add_frame(X); });
+      }
       tick("boundaries");
       const std::size_t m = r.end_round();
       moved += m;
@@ -47,7 +56,6 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   const auto labels0 = seg.labels();
   const std::size_t clusters = std::set<int>(labels0.begin(), labels0.end()).size();
   const std::size_t cap = p.splits < 0 ? clusters : static_cast<std::size_t>(p.splits);
-  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(X0.size())));
   while (splits.size() < cap) {
     PartSplit search(seg.adjacency(), seg.labels(), kinds_of(seg), X0, static_cast<int>(seg.clusters().size()),
                     min_size, p.t_transf);

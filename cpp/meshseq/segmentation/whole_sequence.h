@@ -2,7 +2,9 @@
 // step, the same for the Python module and the C++ executable.
 //
 // 1. SequenceRelaxation, p.relax_rounds rounds (one pass over the frames each): boundaries
-//    move to where the motions from frame 0 to every frame put them.
+//    move to where the motions from frame 0 to every frame put them; for a registered
+//    sequence (registered = true), where the motions of every step put them (its tracked
+//    positions drift from frame 0 on, each step's displacement does not).
 // 2. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
 //    made clusters): split the cluster that gains most when it gains more than the cheapest
 //    merge would lose; each split is followed by the relaxation again.
@@ -14,6 +16,7 @@
 //             frame-0 vertices (tracked, for a registered sequence); called again at each pass.
 // steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
 // progress    progress(stage, pass): called after each pass (may be empty).
+// registered  the steps come from a matching (see 1.).
 // Returns the splits made. Memory: one frame at a time, plus per frame and cluster sums.
 #pragma once
 #include <functional>
@@ -33,6 +36,6 @@ using PassProgress = std::function<void(const std::string&, int)>;
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
-                                       const PassProgress& progress = {});
+                                       const PassProgress& progress = {}, bool registered = false);
 
 }  // namespace meshseq

@@ -147,7 +147,7 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
         bar.step()
 
     made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)),
-                                      lambda: _steps(src, store, "", False), tick)
+                                      lambda: _steps(src, store, "", False), tick, registered=store is not None)
     bar.close()
     return made
 
@@ -168,13 +168,14 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     neighbours   n of the extended cluster (paper: 3).
     min_cluster  clusters below this fraction of the vertices are merged (paper: 0.03).
     relax_rounds rounds of boundary relaxation over the whole sequence after the last step
-                 (two passes over the frames each; 0 keeps the per-step boundaries); None: 2
-                 for a dynamic mesh, 0 for a registered sequence, whose tracked positions drift
-                 across boundaries over the frames (docs/method.md).
+                 (one pass over the frames each; 0 keeps the per-step boundaries); None: 2. A
+                 dynamic mesh relaxes on the motions since frame 0, a registered sequence on
+                 every step's motion, as its tracked positions drift (docs/method.md).
     splits       most whole-sequence splits after the relaxation: the cluster whose two-way
                  split explains the motions since frame 0 best is split when it gains more than
                  the cheapest merge of two clusters would lose (-1: while one pays; 0: none);
-                 None: -1 for a dynamic mesh, 0 for a registered sequence (the same drift).
+                 None: -1 for a dynamic mesh, 0 for a registered sequence (whose tracked
+                 positions drift across boundaries over the frames).
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -233,7 +234,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         error = "difference" if mode == "identity" else "average"
     relax_derived = relax_rounds is None
     if relax_rounds is None:
-        relax_rounds = 2 if mode == "identity" else 0
+        relax_rounds = 2
     splits_derived = splits is None
     if splits is None:
         splits = -1 if mode == "identity" else 0
@@ -285,7 +286,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
         doc["parameters"]["derived"]["error"] = f"{error}: the paper's advice for a {kind}" if error_derived else None
         doc["parameters"]["derived"]["relax_rounds"] = (
-            f"{relax_rounds} for a {kind}" + ("" if mode == "identity" else ": tracked positions drift across boundaries")
+            f"{relax_rounds} for a {kind}" + (": on the motions since frame 0" if mode == "identity" else
+                                              ": on every step's motion (tracked positions drift)")
             if relax_derived else None)
         doc["parameters"]["derived"]["splits"] = (
             ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
