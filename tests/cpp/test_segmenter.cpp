@@ -92,31 +92,8 @@ TEST_CASE("Steps of the wrong length are refused", "[segmenter]") {
   CHECK_THROWS_AS(seg.add_step(std::vector<Eigen::Vector3d>(3), std::vector<Eigen::Vector3d>(3)), std::invalid_argument);
 }
 
-TEST_CASE("Sequence relaxation moves a misplaced boundary column back", "[relaxation]") {
-  const TriangleMesh m = strip(10, 2);
-  // Truth: x <= 5 still, x > 5 turns about the line x = 5 a little more every frame.
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() > 4.0 ? 1 : 0;  // column x = 5 misplaced
-  std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}};
-  SequenceRelaxation relax(Adjacency(m.V.size(), m.F), labels, kinds, m.V);
-  std::vector<std::vector<Eigen::Vector3d>> frames;
-  for (int f = 1; f <= 4; ++f) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.15 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X)
-      if (x.x() > 5.0) {
-        const Eigen::Vector3d c(5, x.y(), 0);
-        x = R * (x - c) + c;
-      }
-    frames.push_back(X);
-  }
-  for (const auto& X : frames) relax.add_frame(X);
-  CHECK(relax.end_round() == 3);  // the three vertices of column x = 5
-  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(relax.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
-}
-
 namespace {
-// The strip of the test above: x <= 5 still, x > 5 turns about the line x = 5 a little more
+// A strip(10, 2): x <= 5 still, x > 5 turns about the line x = 5 a little more
 // every frame; frames 0 .. 4.
 std::vector<std::vector<Eigen::Vector3d>> turning_frames(const TriangleMesh& m) {
   std::vector<std::vector<Eigen::Vector3d>> frames{m.V};
@@ -133,6 +110,20 @@ std::vector<std::vector<Eigen::Vector3d>> turning_frames(const TriangleMesh& m) 
   return frames;
 }
 }  // namespace
+
+TEST_CASE("Sequence relaxation moves a misplaced boundary column back", "[relaxation]") {
+  const TriangleMesh m = strip(10, 2);
+  // Truth: x <= 5 still, x > 5 turns about the line x = 5 a little more every frame.
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() > 4.0 ? 1 : 0;  // column x = 5 misplaced
+  std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}};
+  SequenceRelaxation relax(Adjacency(m.V.size(), m.F), labels, kinds, m.V);
+  const auto frames = turning_frames(m);
+  for (std::size_t f = 1; f < frames.size(); ++f) relax.add_frame(frames[f]);
+  CHECK(relax.end_round() == 3);  // the three vertices of column x = 5
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(relax.labels()[v] == (m.V[v].x() > 5.0 ? 1 : 0));
+}
+
 
 TEST_CASE("Sequence relaxation over steps ignores drift that positions since frame 0 carry", "[relaxation]") {
   const TriangleMesh m = strip(10, 2);
