@@ -165,3 +165,23 @@ TEST_CASE("Sequence relaxation takes no vertex from a cluster at the minimum siz
   CHECK(relax.end_round() == 0);
   CHECK(relax.labels() == labels);
 }
+
+TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no piece is within t_transf",
+          "[segmenter]") {
+  const TriangleMesh m = strip(10, 2);  // x = 0 .. 10; the right part (x > 3) is the larger
+  Segmenter seg(m, params());
+  const Eigen::Vector3d t(0, 0, 0.5);
+  seg.add_step(m.V, std::vector<Eigen::Vector3d>(m.V.size(), t));  // one rigid cluster
+  const int id = seg.labels()[0];
+  std::vector<Eigen::Vector3d> X = m.V, D(m.V.size());
+  for (auto& x : X) x += t;
+  // Next step: x <= 3 goes on with t, off by 2 t_transf (matching error); x > 3 leaves it by 10.
+  for (std::size_t v = 0; v < X.size(); ++v)
+    D[v] = t + Eigen::Vector3d(0, m.V[v].x() > 3.0 ? 10e-3 : 2e-3, 0);
+  seg.add_step(X, D);
+  const auto labels = seg.labels();
+  for (std::size_t v = 0; v < X.size(); ++v) CHECK((labels[v] == id) == (m.V[v].x() <= 3.0));
+  const int other = labels.back();
+  CHECK(seg.clusters()[other].first_frame == 1);
+  CHECK(seg.clusters()[other].parent == id);
+}
