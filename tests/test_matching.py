@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from meshseq import _core, synthetic
 from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
-from meshseq.matching.pair import MatchOptions, PairMatch, match_pair
+from meshseq.matching.pair import MatchOptions, PairMatch, flipped_area, match_pair, predicted_motion
 from meshseq.matching.sequence import RegistrationWarning
 from meshseq.matching.store import MatchDir
 
@@ -98,6 +98,50 @@ def test_projection_lands_on_the_surface(surfaces):
     assert np.abs(again - P).max() < 1e-9  # closest points are fixed points
     T = _core.project(B, FB, Q, "tangent")
     assert np.isfinite(T).all() and np.linalg.norm(T - Q, axis=1).max() < np.linalg.norm(Q - P, axis=1).max() * 3
+
+
+def test_a_mirrored_registration_is_seen_inside_out(surfaces):
+    """Mirroring a symmetric surface onto itself keeps every edge length (the distortion sees
+    nothing) but turns its triangles inside out; a registration that follows the surface
+    does not."""
+    V, F = synthetic.tube_mesh(3.0, 0.6, 40, 24)  # symmetric under y -> -y
+    mirrored = V * np.array([1.0, -1.0, 1.0])
+    assert flipped_area(V, F, V, F) == 0.0
+    assert flipped_area(mirrored, F, V, F) > 0.99
+    A, FA, B, FB, _ = surfaces
+    r = deformable_cpd(A, bend(B), y_weights=vertex_areas(A, FA), x_weights=vertex_areas(B, FB))
+    assert flipped_area(r.registered, FA, bend(B), FB) < 0.02
+
+
+def test_a_failed_pair_is_registered_again_from_the_motion_before_it(surfaces, monkeypatch):
+    """Frames that move on at constant velocity: the prediction from the pair before is the
+    next displacement; a pair whose first registration failed is registered again from it, and
+    the better result replaces it without a warning."""
+    import meshseq.matching.pair as pair_module
+    import meshseq.matching.sequence as sequence_module
+
+    A, FA, _, _, _ = surfaces
+    v = np.array([0.05, 0.0, 0.02])
+    frames = [(A + k * v, FA) for k in range(3)]
+    assert np.allclose(predicted_motion(frames[1][0], frames[0][0], np.tile(v, (len(A), 1))), v)
+    real = pair_module.match_pair
+    starts = []
+
+    def first_fails(V, F, Vn, Fn, options, start=None):
+        m = real(V, F, Vn, Fn, options, start=start)
+        starts.append(start)
+        if start is None and np.allclose(V, frames[1][0]):
+            m.failed = True  # as if the registration had mirrored a region
+        return m
+
+    monkeypatch.setattr(sequence_module, "match_pair", first_fails)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = meshseq.segment(frames, matching="cpd", match_options=MatchOptions(workers=1))
+    assert not any(issubclass(w.category, RegistrationWarning) for w in caught)
+    pairs = result.document["matching"]["pairs"]
+    assert [p["failed"] for p in pairs] == [False, False] and pairs[1].get("retried")
+    assert np.allclose(starts[-1], v, atol=0.01)  # the retry started from the motion before
 
 
 def test_unrelated_shapes_are_reported(surfaces, tmp_path):

@@ -57,6 +57,13 @@ COVERAGE_LIMIT = 3.0
 # shape it is not (measured: good pairs of the horse, camel, gears and generated sequences
 # 0.009-0.063, unrelated shapes 0.195 and more; docs/matching.md).
 DISTORTION_LIMIT = float(np.log(1.15))
+# A registration keeps the surface's orientation: a triangle of frame i, at its registered
+# vertices, faces the way frame i+1's surface faces there. A mirrored region (a symmetric head
+# registered left onto right) keeps every edge length, so the distortion cannot see it, but
+# turns its triangles inside out. Measured, as the fraction of frame i's area whose triangles
+# face against frame i+1's surface: good pairs of the horse, camel, gears and generated tubes
+# 0.0003-0.072; the camel pair whose head came out mirrored 0.241 (docs/matching.md).
+FLIP_LIMIT = 0.15
 
 
 @dataclass
@@ -64,8 +71,9 @@ class PairMatch:
     """map: (n_i,) int32, the vertex of frame i+1 of each vertex of frame i; displacement:
     (n_i, 3) float64, P - V; quality: coverage (mean distance from frame i+1's vertices to the
     nearest registered point, in median edge lengths), residual (mean distance from the
-    registered points to the surface, same unit), iterations, converged; failed: whether the
-    pair could not be registered (coverage above COVERAGE_LIMIT)."""
+    registered points to the surface, same unit), distortion (median |log| edge length ratio),
+    flipped (fraction of frame i's area registered inside out), iterations, converged; failed:
+    whether the pair could not be registered (coverage, distortion or flipped over its limit)."""
 
     map: np.ndarray
     displacement: np.ndarray
@@ -78,10 +86,45 @@ def median_edge(V: np.ndarray, F: np.ndarray) -> float:
     return float(np.median(np.linalg.norm(e, axis=1))) or 1.0
 
 
-def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions) -> PairMatch:
+def predicted_motion(V: np.ndarray, V_prev: np.ndarray, D_prev: np.ndarray, k: int = 4) -> np.ndarray:
+    """The displacement of frame i's vertices V if they moved on as the previous pair did:
+    D_prev (the previous pair's displacements of frame i-1's vertices V_prev) carried to V by
+    inverse-distance weights over the k registered points V_prev + D_prev nearest each."""
+    d, idx = cKDTree(V_prev + D_prev).query(V, k=min(k, len(V_prev)))
+    d, idx = d.reshape(len(V), -1), idx.reshape(len(V), -1)
+    w = 1.0 / np.maximum(d, 1e-12)
+    w /= w.sum(axis=1, keepdims=True)
+    return np.einsum("nk,nkd->nd", w, D_prev[idx])
+
+
+def vertex_normals(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """Area-weighted unit normals of the vertices (zero for a vertex in no triangle)."""
+    fn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    n = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(n, F[:, k], fn)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+
+
+def flipped_area(R: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, nearest_of=None) -> float:
+    """Fraction of the area of the triangles F at the registered positions R that face against
+    the surface (Vn, Fn) at the vertex nearest their centroid (nearest_of: a cKDTree of Vn)."""
+    fn = np.cross(R[F[:, 1]] - R[F[:, 0]], R[F[:, 2]] - R[F[:, 0]])
+    area = np.linalg.norm(fn, axis=1)
+    _, near = (nearest_of or cKDTree(Vn)).query(R[F].mean(axis=1))
+    against = (fn * vertex_normals(Vn, Fn)[near]).sum(axis=1) < 0
+    total = float(area.sum())
+    return float(area[against].sum() / total) if total > 0 else 0.0
+
+
+def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
+               start: np.ndarray | None = None) -> PairMatch:
     """Match frame i (V, F) to frame i+1 (Vn, Fn); see the module doc. Points are weighted by
-    their surface area, so that the registration does not depend on the sampling density."""
-    reg = deformable_cpd(V, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn), **options.cpd())
+    their surface area, so that the registration does not depend on the sampling density.
+    start: (n_i, 3) displacement the registration starts from (None: none; see
+    predicted_motion); the displacement returned is still P - V."""
+    moving = V if start is None else V + start
+    reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn), **options.cpd())
     R = reg.registered
     P = _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
@@ -92,12 +135,15 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     before = np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
     after = np.linalg.norm(R[e[:, 0]] - R[e[:, 1]], axis=1)
     distortion = float(np.median(np.abs(np.log(np.maximum(after, 1e-300) / np.maximum(before, 1e-300)))))
+    flipped = flipped_area(R, F, Vn, Fn, nearest_of=tree)
     quality = {
         "coverage": float(cover.mean() / edge),
         "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),
         "distortion": distortion,
+        "flipped": flipped,
         "iterations": int(reg.iterations),
         "converged": bool(reg.converged),
     }
     return PairMatch(map=nearest.astype(np.int32), displacement=P - V, quality=quality,
-                     failed=quality["coverage"] > COVERAGE_LIMIT or distortion > DISTORTION_LIMIT)
+                     failed=quality["coverage"] > COVERAGE_LIMIT or distortion > DISTORTION_LIMIT
+                     or flipped > FLIP_LIMIT)

@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
-from .pair import MatchOptions, match_pair
+from .pair import MatchOptions, match_pair, predicted_motion
 from .store import MatchDir
 
 
@@ -62,6 +62,31 @@ def _workers(options: MatchOptions, pairs: int) -> int:
     return max(1, min(n, pairs))
 
 
+def _score(m) -> tuple:
+    """Order of badness of a pair: failed first, then by how far inside out, then distortion."""
+    return (m["failed"], m.get("flipped", 0.0), m["distortion"])
+
+
+def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> None:
+    """A pair (i >= 1) that could not be registered is registered again, starting from the
+    motion of the pair before it (predicted_motion: what frame i would do if it moved on as
+    frame i-1 did); the retry replaces it when it is better (docs/matching.md). Runs after the
+    parallel pass, in frame order, three frames at a time."""
+    for q in list(store.doc["pairs"]):
+        i = q["pair"]
+        if not q["failed"] or i == 0:
+            continue
+        V_prev, _ = _load(src.spec(i - 1))
+        V, F = _load(src.spec(i))
+        Vn, Fn = _load(src.spec(i + 1))
+        if len(store.map(i - 1)) != len(V_prev):
+            continue
+        m = match_pair(V, F, Vn, Fn, options, start=predicted_motion(V, V_prev, store.displacement(i - 1)))
+        m.quality["retried"] = True
+        if _score({"failed": m.failed, **m.quality}) < _score(q):
+            store.put(i, m)
+
+
 def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
     """Match all pairs of src into the folder out; returns the MatchDir (closed)."""
     pairs = len(src) - 1
@@ -88,6 +113,7 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
             for result in pool.map(_work, tasks):
                 take(*result)
     bar.close()
+    retry_failed(src, options, store)
     store.close()
     for w in store.warnings:
         warnings.warn(w, RegistrationWarning, stacklevel=2)

@@ -19,7 +19,16 @@ from dataclasses import asdict
 import numpy as np
 
 from .. import _core
-from .pair import DISTORTION_LIMIT, MatchOptions, PairMatch
+from .pair import DISTORTION_LIMIT, FLIP_LIMIT, MatchOptions, PairMatch
+
+
+def _failure(p: dict) -> str:
+    """What went wrong with a failed pair, from its quality figures."""
+    if p["distortion"] > DISTORTION_LIMIT:
+        return "distorts the surface"
+    if p.get("flipped", 0.0) > FLIP_LIMIT:
+        return "turns part of the surface inside out, as a mirror would"
+    return "misses parts of it"
 
 
 class MatchDir:
@@ -38,15 +47,22 @@ class MatchDir:
         return cls(path, doc)
 
     def put(self, i: int, m: PairMatch) -> None:
+        """Store pair i (replacing it if it is there already)."""
         np.save(os.path.join(self.path, f"pair_{i:04d}.map.npy"), m.map.astype(np.int32))
         np.save(os.path.join(self.path, f"pair_{i:04d}.displacement.npy"), m.displacement.astype(np.float64))
-        self.doc["pairs"].append({"pair": i, "failed": m.failed, **m.quality})
+        entry = {"pair": i, "failed": m.failed, **m.quality}
+        pairs = self.doc["pairs"]
+        at = next((k for k, p in enumerate(pairs) if p["pair"] == i), None)
+        if at is None:
+            pairs.append(entry)
+        else:
+            pairs[at] = entry
 
     def close(self) -> None:
         self.doc["warnings"] = [f"frames {p['pair']} -> {p['pair'] + 1} could not be registered: the fit "
-                                f"{'distorts the surface' if p['distortion'] > DISTORTION_LIMIT else 'misses parts of it'}"
-                                f" (median edge length change {np.expm1(p['distortion']):.0%}, coverage "
-                                f"{p['coverage']:.1f} edges); its displacements are not trustworthy"
+                                f"{_failure(p)}: median edge length change {np.expm1(p['distortion']):.0%}, "
+                                f"coverage {p['coverage']:.1f} edges, {p.get('flipped', 0.0):.0%} of the surface "
+                                f"inside out; its displacements are not trustworthy"
                                 for p in self.doc["pairs"] if p["failed"]]
         with open(os.path.join(self.path, "frames.txt"), "w") as f:
             f.write("".join(p + "\n" for p in self.doc["inputs"]))
