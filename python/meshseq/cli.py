@@ -53,9 +53,10 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                    help="rounds of boundary relaxation over the whole sequence (default 2; a registered sequence "
                         "relaxes on every step's motion; 0 keeps the per-step boundaries)")
     p.add_argument("--splits", type=int, default=None,
-                   help="most whole-sequence splits after the relaxation: a cluster whose pieces drift apart by more "
-                        "than t_transf over the sequence, when the split gains more than the cheapest merge would "
-                        "lose (-1: while one pays; default -1 for a dynamic mesh, 0 with a matching)")
+                   help="most whole-sequence splits after the relaxation: a part, cut from one cluster or from "
+                        "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
+                        "it gains more than the cheapest merge would lose (-1: while one pays; default -1 for a "
+                        "dynamic mesh, 0 with a matching)")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 

@@ -79,3 +79,39 @@ TEST_CASE("Clusters that are the true parts are not split", "[split]") {
   CHECK_FALSE(s.split());
   CHECK(s.labels() == labels);
 }
+
+TEST_CASE("A part between two clusters, half in each, is cut from both", "[split]") {
+  // x 0..14: the middle 5 <= x <= 9 slides along y by 0.05 f more than the rest, which
+  // translates along z; the steps gave its halves to cluster 0 (x <= 7) and cluster 1, and cut
+  // x >= 12 off as cluster 2 (which moves with 1: the weakest boundary, free to merge).
+  const TriangleMesh m = test::grid(14, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 7 ? 0 : m.V[v].x() < 12 ? 1 : 2;
+  std::vector<std::vector<Eigen::Vector3d>> frames;
+  for (int f = 1; f <= 4; ++f) {
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() >= 5 && x.x() <= 9) x.y() += 0.05 * f;
+      x.z() += 0.1 * f;
+    }
+    frames.push_back(X);
+  }
+  PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+              m.V, 3, 3, 0.05);
+  bool more = true;
+  for (int pass = 0; more && pass < 20; ++pass) {
+    for (const auto& X : frames) s.add_frame(X);
+    more = s.end_pass();
+  }
+  REQUIRE(s.split());
+  const Split& w = *s.split();
+  CHECK(w.piece == 3);
+  CHECK(((w.parent == 0 && w.between == 1) || (w.parent == 1 && w.between == 0)));
+  CHECK(w.weakest[0] == 1);
+  CHECK(w.weakest[1] == 2);
+  CHECK(w.first_frame == 1);  // 0.05 f apart: over 0.05 from frame 2 on, made by step 1
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(s.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
+  }
+}

@@ -46,29 +46,49 @@ void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
   } else {
     for (auto& c : candidates_) {
       if (c.done) continue;
-      const ClusterKind kind = kind_of_.at(c.cluster);
-      FitSums S[2];
-      for (std::size_t k = 0; k < c.members.size(); ++k) S[c.side[k] ? 1 : 0].add(frame0_.points[c.members[k]], frame0_(Xf[c.members[k]]));
-      const Motion M0 = fit_motion(kind, S[0]), M1 = fit_motion(kind, S[1]);
+      const ClusterKind kind = kind_of_.at(c.clusters[0]);
+      const int K = c.sides();
+      std::vector<FitSums> S(K);
+      for (std::size_t k = 0; k < c.members.size(); ++k)
+        S[c.side[k]].add(frame0_.points[c.members[k]], frame0_(Xf[c.members[k]]));
+      std::vector<Motion> M(K);
+      for (int j = 0; j < K; ++j) M[j] = fit_motion(kind, S[j]);
       for (std::size_t k = 0; k < c.members.size(); ++k) {
         const int v = c.members[k];
         const Eigen::Vector3d y = frame0_(Xf[v]);
-        c.r0[k] += (M0.apply(frame0_.points[v]) - y).squaredNorm();
-        c.r1[k] += (M1.apply(frame0_.points[v]) - y).squaredNorm();
+        for (int j = 0; j < K; ++j) c.r[j][k] += (M[j].apply(frame0_.points[v]) - y).squaredNorm();
       }
-      Motion d;
-      d.L = M1.L - M0.L;
-      d.b = M1.b - M0.b;
-      const FitSums& small = S[1].n <= S[0].n ? S[1] : S[0];
-      c.diff.push_back(small.n > 0 ? std::sqrt(d.sse(x_only(small)) / small.n) : 0.0);
+      // RMS, over the points x of `over`, of |(Ma - Mb) x|: how far two sides' motions are there.
+      auto apart = [&](const Motion& Ma, const Motion& Mb, const FitSums& over) {
+        Motion d;
+        d.L = Ma.L - Mb.L;
+        d.b = Ma.b - Mb.b;
+        return over.n > 0 ? std::sqrt(d.sse(x_only(over)) / over.n) : 0.0;
+      };
+      if (K == 2) {
+        c.diff.push_back(apart(M[1], M[0], S[1].n <= S[0].n ? S[1] : S[0]));
+      } else {  // the piece must move apart from both sides
+        c.diff.push_back(std::min(apart(M[1], M[0], S[1]), apart(M[1], M[2], S[1])));
+      }
     }
   }
   ++frame_;
 }
 
-// Candidates: every moving cluster big enough for two pieces of min_size; the piece to cut
+void PartSplit::add_candidate(std::vector<int> clusters, std::vector<int> members, std::vector<char> side) {
+  Candidate c;
+  c.clusters = std::move(clusters);
+  c.members = std::move(members);
+  c.side = std::move(side);
+  c.r.assign(c.sides(), std::vector<double>(c.members.size(), 0.0));
+  candidates_.push_back(std::move(c));
+}
+
+// Candidates. A split: every moving cluster big enough for two pieces of min_size; the piece
 // starts as the ball of min_size vertices (breadth first, inside the cluster) around the
-// vertex its cluster explains worst.
+// vertex its cluster explains worst. A piece between: every pair of adjacent moving clusters of
+// one kind big enough for three; the piece starts as the vertices of either on their common
+// boundary, grown ring by ring inside the pair until it has min_size.
 void PartSplit::start_candidates() {
   std::map<int, std::vector<int>> members;
   slot_.assign(labels_.size(), -1);
@@ -79,39 +99,81 @@ void PartSplit::start_candidates() {
   }
   for (auto& [id, m] : members) {
     if (kind_of_.at(id) == ClusterKind::static_ || m.size() < 2 * min_size_) continue;
-    Candidate c;
-    c.cluster = id;
-    c.members = m;
     std::size_t worst = 0;
     for (std::size_t k = 1; k < m.size(); ++k)
       if (residual_[m[k]] > residual_[m[worst]]) worst = k;
-    c.side.assign(m.size(), 0);
+    std::vector<char> side(m.size(), 0);
     std::queue<int> q;
     q.push(m[worst]);
-    c.side[worst] = 1;
+    side[worst] = 1;
     std::size_t taken = 1;
     while (!q.empty() && taken < min_size_) {
       const int v = q.front();
       q.pop();
       for (int u : adj_.neighbours(v)) {
-        if (labels_[u] != id || c.side[slot_[u]] || taken >= min_size_) continue;
-        c.side[slot_[u]] = 1;
+        if (labels_[u] != id || side[slot_[u]] || taken >= min_size_) continue;
+        side[slot_[u]] = 1;
         ++taken;
         q.push(u);
       }
     }
-    c.r0.assign(m.size(), 0.0);
-    c.r1.assign(m.size(), 0.0);
-    candidates_.push_back(std::move(c));
+    add_candidate({id}, m, std::move(side));
+    if (upper_bound(candidates_.back()) <= loss_) candidates_.pop_back();  // could never pay
+  }
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t v = 0; v < labels_.size(); ++v)
+    for (int u : adj_.neighbours(static_cast<int>(v))) {
+      const int a = labels_[v], b = labels_[u];
+      if (a < b && kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
+    }
+  for (const auto& [a, b] : pairs) {
+    const auto& ma = members.at(a);
+    const auto& mb = members.at(b);
+    if (ma.size() + mb.size() < 3 * min_size_ || ma.size() < min_size_ || mb.size() < min_size_) continue;
+    std::vector<int> all = ma;
+    all.insert(all.end(), mb.begin(), mb.end());
+    auto at = [&](int v) { return labels_[v] == a ? slot_[v] : static_cast<int>(ma.size()) + slot_[v]; };
+    std::vector<char> side(all.size(), 0);
+    for (std::size_t k = ma.size(); k < all.size(); ++k) side[k] = 2;
+    std::vector<int> ring;
+    for (int v : all)
+      for (int u : adj_.neighbours(v))
+        if ((labels_[u] == a || labels_[u] == b) && labels_[u] != labels_[v]) {
+          ring.push_back(v);
+          break;
+        }
+    std::size_t taken = 0;
+    while (!ring.empty() && taken < min_size_) {
+      std::vector<int> next;
+      for (int v : ring) {
+        if (side[at(v)] == 1) continue;
+        side[at(v)] = 1;
+        ++taken;
+        for (int u : adj_.neighbours(v))
+          if ((labels_[u] == a || labels_[u] == b) && side[at(u)] != 1) next.push_back(u);
+      }
+      ring.swap(next);
+    }
+    add_candidate({a, b}, std::move(all), std::move(side));
+    if (upper_bound(candidates_.back()) <= loss_) candidates_.pop_back();
   }
 }
 
 // Every member to the side whose motion explains it better; then each side keeps its largest
-// connected piece (the rest goes to the other side). Returns whether any member moved.
+// connected piece (the rest goes to the best other side). Returns whether any member moved.
 bool PartSplit::reassign(Candidate& c) {
+  const int K = c.sides();
   std::vector<char> side(c.members.size());
-  for (std::size_t k = 0; k < side.size(); ++k) side[k] = c.r1[k] < c.r0[k] ? 1 : 0;
-  for (char s : {char(1), char(0)}) {
+  auto best_side = [&](std::size_t k, int except) {
+    int best = -1;
+    for (int j = 0; j < K; ++j)
+      if (j != except && (best < 0 || c.r[j][k] < c.r[best][k])) best = j;
+    return static_cast<char>(best);
+  };
+  for (std::size_t k = 0; k < side.size(); ++k) side[k] = best_side(k, -1);
+  std::vector<int> at(labels_.size(), -1);
+  for (std::size_t k = 0; k < c.members.size(); ++k) at[c.members[k]] = static_cast<int>(k);
+  for (int s = 0; s < K; ++s) {
     std::vector<int> subset;
     for (std::size_t k = 0; k < side.size(); ++k)
       if (side[k] == s) subset.push_back(c.members[k]);
@@ -121,7 +183,7 @@ bool PartSplit::reassign(Candidate& c) {
                                       [](const auto& x, const auto& y) { return x.size() < y.size(); });
     for (auto it = comps.begin(); it != comps.end(); ++it)
       if (it != big)
-        for (int v : *it) side[slot_[v]] = s ? 0 : 1;
+        for (int v : *it) side[at[v]] = best_side(at[v], s);
   }
   const bool moved = side != c.side;
   c.side = std::move(side);
@@ -131,6 +193,7 @@ bool PartSplit::reassign(Candidate& c) {
 bool PartSplit::end_pass() {
   frame_ = 0;
   if (pass_++ == 0) {
+    price_merges();
     start_candidates();
     if (candidates_.empty()) {
       decide();
@@ -141,51 +204,79 @@ bool PartSplit::end_pass() {
   bool more = false;
   for (auto& c : candidates_) {
     if (c.done) continue;
-    c.split_sse = 0.0;
-    for (std::size_t k = 0; k < c.members.size(); ++k) c.split_sse += c.side[k] ? c.r1[k] : c.r0[k];
-    const std::vector<char> evaluated = c.side;
-    const bool moved = reassign(c);
+    double sse = 0.0;
+    for (std::size_t k = 0; k < c.members.size(); ++k) sse += c.r[c.side[k]][k];
+    // Lloyd's steps lower the error, except where keeping each side connected moves members
+    // back: a pass that does not lower it ends the search with the best sides measured, and so
+    // does one that lowers it by less than 1 % (the last members trading places at a boundary
+    // change the gain by less than that, not which candidate wins).
+    const bool first = c.best.empty();
+    const bool better = first || sse < c.split_sse;
+    const bool settling = !first && sse > 0.99 * c.split_sse;
+    if (better) {
+      c.split_sse = sse;
+      c.best = c.side;
+      c.best_diff = c.diff;
+    }
+    const bool moved = better && !settling && reassign(c);
     if (!moved || pass_ > max_passes_) {
-      c.side = evaluated;  // the sides whose error was measured
+      c.side = c.best;  // the best sides measured, with their differences
+      c.diff = c.best_diff;
       c.done = true;
       continue;
     }
-    std::fill(c.r0.begin(), c.r0.end(), 0.0);
-    std::fill(c.r1.begin(), c.r1.end(), 0.0);
+    for (auto& r : c.r) std::fill(r.begin(), r.end(), 0.0);
     c.diff.clear();
+    more = true;
+  }
+  // A candidate that could not gain more than another has gained already stops here.
+  double reached = -std::numeric_limits<double>::infinity();
+  for (const auto& c : candidates_) reached = std::max(reached, gain_of(c));
+  more = false;
+  for (auto& c : candidates_) {
+    if (c.done) continue;
+    if (upper_bound(c) <= reached) {
+      c.side = c.best;
+      c.diff = c.best_diff;
+      c.done = true;
+      continue;
+    }
     more = true;
   }
   if (!more) decide();
   return more;
 }
 
-void PartSplit::decide() {
-  // The best split whose pieces are both at least min_size.
-  const Candidate* best = nullptr;
-  double gain = 0.0;
-  for (const auto& c : candidates_) {
-    const auto cut = static_cast<std::size_t>(std::count(c.side.begin(), c.side.end(), 1));
-    if (cut < min_size_ || c.members.size() - cut < min_size_) continue;
-    // The pieces must move apart by more than the tolerance at some frame: below it, the
-    // split fits noise (and the steps were right not to cut).
-    if (c.diff.empty() || *std::max_element(c.diff.begin(), c.diff.end()) <= t_transf_) continue;
-    const double g = sse_.at(c.cluster) - c.split_sse;
-    if (g > gain) {
-      gain = g;
-      best = &c;
-    }
-  }
-  if (!best) return;
-  // The cheapest merge of two adjacent moving clusters of one kind (two static clusters merge
-  // for nothing under the identity: no yardstick).
+// The gain of a candidate's best sides, or -infinity when they do not qualify: every side of
+// min_size, and the piece's motion apart from the others' by more than the tolerance at some
+// frame (below it the split fits noise, and the steps were right not to cut).
+double PartSplit::gain_of(const Candidate& c) const {
+  if (c.best.empty()) return -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < c.sides(); ++j)
+    if (static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
+      return -std::numeric_limits<double>::infinity();
+  if (c.best_diff.empty() || *std::max_element(c.best_diff.begin(), c.best_diff.end()) <= t_transf_)
+    return -std::numeric_limits<double>::infinity();
+  return upper_bound(c) - c.split_sse;
+}
+
+// What a candidate could gain at most: all the error of the clusters it is cut from.
+double PartSplit::upper_bound(const Candidate& c) const {
+  double g = 0.0;
+  for (int id : c.clusters) g += sse_.at(id);
+  return g;
+}
+
+// The cheapest merge of two adjacent moving clusters of one kind (two static clusters merge
+// for nothing under the identity: no yardstick), from the sums of pass 0.
+void PartSplit::price_merges() {
   std::set<std::pair<int, int>> pairs;
   for (std::size_t v = 0; v < labels_.size(); ++v)
     for (int u : adj_.neighbours(static_cast<int>(v))) {
       const int a = labels_[v], b = labels_[u];
       if (a < b && kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
     }
-  double loss = std::numeric_limits<double>::infinity();
-  std::pair<int, int> merge{-1, -1};
+  loss_ = std::numeric_limits<double>::infinity();
   for (const auto& [a, b] : pairs) {
     const ClusterKind kind = kind_of_.at(a);
     double l = 0.0;
@@ -194,14 +285,38 @@ void PartSplit::decide() {
       l += fit_motion(kind, U).sse(U);
     }
     l -= sse_.at(a) + sse_.at(b);
-    if (l < loss) {
-      loss = l;
-      merge = {a, b};
+    if (l < loss_) {
+      loss_ = l;
+      merge_ = {a, b};
     }
   }
-  if (merge.first < 0 || !(gain > loss)) return;
+}
+
+void PartSplit::decide() {
+  const Candidate* best = nullptr;
+  double gain = 0.0;
+  for (const auto& c : candidates_) {
+    const double g = gain_of(c);
+    if (g > gain) {
+      gain = g;
+      best = &c;
+    }
+  }
+  if (!best || merge_.first < 0 || !(gain > loss_)) return;
+  const double loss = loss_;
+  const std::pair<int, int> merge = merge_;
   Split s;
-  s.parent = best->cluster;
+  s.parent = best->clusters[0];
+  if (best->clusters.size() == 2) {  // the parent is the cluster the piece took most from
+    std::size_t from_first = 0, cut = 0;
+    for (std::size_t k = 0; k < best->members.size(); ++k)
+      if (best->side[k] == 1) {
+        ++cut;
+        from_first += labels_[best->members[k]] == best->clusters[0];
+      }
+    s.parent = 2 * from_first >= cut ? best->clusters[0] : best->clusters[1];
+    s.between = s.parent == best->clusters[0] ? best->clusters[1] : best->clusters[0];
+  }
   s.piece = next_id_;
   s.gain = gain;
   s.weakest[0] = merge.first;
@@ -211,8 +326,10 @@ void PartSplit::decide() {
   s.first_frame = static_cast<int>(std::find_if(best->diff.begin(), best->diff.end(),
                                                 [&](double x) { return x > t_transf_; }) -
                                    best->diff.begin());
-  for (std::size_t k = 0; k < best->members.size(); ++k)
-    if (best->side[k]) labels_[best->members[k]] = s.piece;
+  for (std::size_t k = 0; k < best->members.size(); ++k) {
+    const int side = best->side[k];
+    labels_[best->members[k]] = side == 1 ? s.piece : best->clusters[side == 0 ? 0 : best->clusters.size() - 1];
+  }
   split_ = s;
 }
 

@@ -1,6 +1,9 @@
-// PartSplit: a part the whole sequence asks for and the steps did not see. The cluster whose
-// two-way split gains most is split, when its pieces' motions since frame 0 differ by more
-// than t_transf at some frame (RMS over the smaller piece, whose own fit is determined there
+// PartSplit: a part the whole sequence asks for and the steps did not see. Two shapes of new
+// part are searched: a piece cut from one cluster (a split), and a piece cut between two
+// adjacent clusters of one kind, from both (a neck between a head and a body, whose halves the
+// steps gave to either side). The candidate that gains most is made, when its piece's motion
+// since frame 0 differs from every side it was cut from by more than t_transf at some frame
+// (RMS over the piece, or over the smaller side of a split, whose own fit is determined there
 // even when it is thin: the per-step rule, over the sequence) and
 // its gain is larger than what the cheapest merge of two adjacent moving clusters of one kind
 // would lose: the new boundary must weigh more than the weakest one the steps drew.
@@ -14,14 +17,16 @@
 // two parts that move differently costs their whole relative motion (docs/method.md).
 //
 // Construction  adj, labels, kind_of, X0 as SequenceRelaxation; next_id: the id the new piece
-//               takes; min_size: the smallest piece kept (the min_cluster vertex count);
-//               t_transf: the tolerance that dates the new piece (see Split::first_frame).
+//               takes; min_size: the smallest piece or side kept (the min_cluster vertex
+//               count); t_transf: the tolerance that dates the new piece (see Split::first_frame).
 // A search is passes over frames 1 .. N-1 in order: add_frame(Xf) for each, then end_pass(),
 // which returns true while another pass is needed. Pass 0 fits every cluster and prices every
-// merge; each later pass moves the vertices of every candidate split to the side whose motion
-// explains them better over the sequence (two-means on motions, from a seed ball of min_size
-// vertices around the vertex the cluster explains worst), until the sides settle or after
-// max_passes. Then split() is the best split if it pays (labels() then holds it applied).
+// merge; each later pass moves the vertices of every candidate to the side whose motion
+// explains them better over the sequence (k-means on motions, each side keeping its largest
+// connected piece), until the sides settle or after max_passes. A split starts from a seed ball
+// of min_size vertices around the vertex the cluster explains worst; a piece between two
+// clusters from the band of rings around their common boundary, grown to min_size. Then
+// split() is the best candidate if it pays (labels() then holds it applied).
 #pragma once
 #include <map>
 #include <optional>
@@ -34,8 +39,9 @@
 namespace meshseq {
 
 struct Split {
-  int parent = -1;       // the cluster split ...
+  int parent = -1;       // the cluster split (for a piece between two: the one it took most from) ...
   int piece = -1;        // ... and the id of the piece cut from it
+  int between = -1;      // a piece between two clusters: the other one (-1 for a split)
   int first_frame = 0;   // the step i after which the two pieces' motions since frame 0 first
                          // differ by more than t_transf (RMS over the smaller piece)
   double gain = 0.0;     // squared error removed by the split
@@ -55,16 +61,23 @@ class PartSplit {
 
  private:
   struct Candidate {
-    int cluster;
-    std::vector<int> members;
-    std::vector<char> side;               // per member: 1 for the piece being cut
-    std::vector<double> r0, r1;           // per member: squared error under each side's motion
-    std::vector<double> diff;             // per frame: RMS over the smaller side of the sides' difference
-    double split_sse = 0.0;
+    std::vector<int> clusters;            // one (a split) or two (a piece between them)
+    std::vector<int> members;             // of the clusters, in order
+    std::vector<char> side;               // per member: 1 for the piece; 0 (and 2 between two) the rest
+    std::vector<char> best;               // the sides of the lowest split_sse measured so far ...
+    std::vector<double> best_diff;        // ... and their diff
+    std::vector<std::vector<double>> r;   // per side, per member: squared error under its motion
+    std::vector<double> diff;             // per frame: how far the piece's motion is from the others'
+    double split_sse = 0.0;               // the error of `best`
     bool done = false;
+    int sides() const { return clusters.size() == 1 ? 2 : 3; }
   };
+  void add_candidate(std::vector<int> clusters, std::vector<int> members, std::vector<char> side);
   void start_candidates();
   bool reassign(Candidate& c);
+  double gain_of(const Candidate& c) const;
+  double upper_bound(const Candidate& c) const;
+  void price_merges();
   void decide();
 
   Adjacency adj_;  // a copy: the search may outlive the caller's
@@ -82,6 +95,8 @@ class PartSplit {
   std::vector<double> residual_;              // pass 0: per vertex, under its cluster's motion
   std::vector<int> slot_;                     // per vertex: its index among its cluster's members
   std::vector<Candidate> candidates_;
+  double loss_ = 0.0;                 // the cheapest merge's loss (pass 0) ...
+  std::pair<int, int> merge_{-1, -1};  // ... and its pair
   std::optional<Split> split_;
 };
 

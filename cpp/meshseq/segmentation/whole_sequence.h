@@ -6,8 +6,9 @@
 //    sequence (registered = true), where the motions of every step put them (its tracked
 //    positions drift from frame 0 on, each step's displacement does not).
 // 2. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
-//    made clusters): split the cluster that gains most when it gains more than the cheapest
-//    merge would lose; each split is followed by the relaxation again.
+//    made clusters): make the new part (cut from one cluster, or from between two) that gains
+//    most when it gains more than the cheapest merge would lose; each is followed by the
+//    relaxation again.
 // 3. If any label changed, the recorded per-step motions are refitted to the final clusters.
 //
 // seg         a Segmenter that has taken every step; changed in place.

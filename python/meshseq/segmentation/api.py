@@ -171,9 +171,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  (one pass over the frames each; 0 keeps the per-step boundaries); None: 2. A
                  dynamic mesh relaxes on the motions since frame 0, a registered sequence on
                  every step's motion, as its tracked positions drift (docs/method.md).
-    splits       most whole-sequence splits after the relaxation: the cluster whose two-way
-                 split explains the motions since frame 0 best is split when it gains more than
-                 the cheapest merge of two clusters would lose (-1: while one pays; 0: none);
+    splits       most whole-sequence splits after the relaxation: the new part (cut from one
+                 cluster, or from between two) that explains the motions since frame 0 best is
+                 made when it gains more than the cheapest merge of two clusters would lose
+                 (-1: while one pays; 0: none);
                  None: -1 for a dynamic mesh, 0 for a registered sequence (whose tracked
                  positions drift across boundaries over the frames).
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
