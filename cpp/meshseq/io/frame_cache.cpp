@@ -2,16 +2,37 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <system_error>
+
+#include <sys/vfs.h>
 
 namespace meshseq {
 
 namespace fs = std::filesystem;
 
+namespace {
+// Where the copies go: the temporary folder, unless it lives in memory (tmpfs, as /tmp is on
+// some systems), where copies would cost the memory they are meant to save; then ~/.cache.
+fs::path copy_root() {
+  std::error_code ec;
+  fs::path t = fs::temp_directory_path(ec);
+  struct statfs info;
+  constexpr long tmpfs_magic = 0x01021994;
+  if (!ec && ::statfs(t.c_str(), &info) == 0 && static_cast<long>(info.f_type) == tmpfs_magic) {
+    if (const char* home = std::getenv("HOME")) {
+      const fs::path cache = fs::path(home) / ".cache";
+      if (fs::create_directories(cache, ec) || fs::is_directory(cache, ec)) return cache;
+    }
+  }
+  return t;
+}
+}  // namespace
+
 std::size_t default_copy_budget() {
   std::error_code ec;
-  const fs::space_info s = fs::space(fs::temp_directory_path(ec), ec);
+  const fs::space_info s = fs::space(copy_root(), ec);
   return ec ? 0 : static_cast<std::size_t>(s.available / 4);
 }
 
@@ -33,7 +54,7 @@ void FrameCache::copy(std::size_t k, const TriangleMesh& m) {
   std::error_code ec;
   if (dir_.empty()) {
     std::random_device rd;
-    const fs::path d = fs::temp_directory_path(ec) / ("meshseq-frames-" + std::to_string(rd()) + std::to_string(rd()));
+    const fs::path d = copy_root() / ("meshseq-frames-" + std::to_string(rd()) + std::to_string(rd()));
     if (ec || !fs::create_directory(d, ec) || ec) return;
     dir_ = d;
   }

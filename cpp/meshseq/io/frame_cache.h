@@ -2,11 +2,12 @@
 //
 // The whole-sequence stage reads every frame at each of its passes (about 25 on the horse
 // gallop); parsing OBJ text at each pass was most of the run. Memory stays at the frames in
-// use (method notes: two frames at a time): the copies are files in a private temporary folder,
-// removed with the cache, at most `budget` bytes of them; frames past the budget are parsed again.
+// use (method notes: two frames at a time): the copies are files in a private temporary folder
+// (under ~/.cache when the temporary folder is in memory, tmpfs), removed with the cache, at
+// most `budget` bytes of them; frames past the budget are parsed again.
 //
 // Construction  files: the frame paths in order; budget: bytes the copies may take on disk
-//               (default_copy_budget(): a quarter of the free space of the temporary folder).
+//               (default_copy_budget(): a quarter of the free space where they go).
 // get(k)        the mesh of files[k]: read from its copy, or parsed (and copied if it fits).
 //               Throws MeshError as read_mesh.
 // copied_bytes() what the copies take; folder() where they are (empty before the first).

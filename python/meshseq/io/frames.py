@@ -3,7 +3,8 @@
 FrameSource wraps either mesh files (read on demand) or (V, F) arrays given by the caller,
 behind one interface: len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32), src.name(k).
 A file is parsed once: its arrays are then copied, as .npy files, to a private temporary folder
-(removed with the source), and later reads load the copy. The whole-sequence stage reads every
+(under ~/.cache when the temporary folder is in memory, tmpfs; removed with the source), and
+later reads load the copy. The whole-sequence stage reads every
 frame at each of its passes, and parsing OBJ text each time was most of the run; memory still
 holds only the frames in use (method notes: two frames at a time). The copies take at most
 `budget` bytes (default: a quarter of the free space of the temporary folder, as the C++
@@ -48,13 +49,38 @@ def check_arrays(V: np.ndarray, F: np.ndarray, name: str) -> MeshArrays:
     return V, F.astype(np.int32)
 
 
-def default_copy_budget() -> int:
-    """A quarter of the free space of the temporary folder: the C++ default_copy_budget."""
-    import shutil
+def copy_root() -> str:
+    """Where frame copies go: the temporary folder, unless it lives in memory (tmpfs), where
+    copies would cost the memory they are meant to save; then ~/.cache (as the C++ FrameCache)."""
     import tempfile
 
+    tmp = tempfile.gettempdir()
     try:
-        return shutil.disk_usage(tempfile.gettempdir()).free // 4
+        best, fstype = "", ""
+        with open("/proc/mounts") as f:
+            for line in f:
+                parts = line.split()
+                if len(parts) >= 3 and (tmp == parts[1] or tmp.startswith(parts[1].rstrip("/") + "/")) \
+                        and len(parts[1]) > len(best):
+                    best, fstype = parts[1], parts[2]
+    except OSError:
+        return tmp
+    if fstype == "tmpfs":
+        cache = os.path.join(os.path.expanduser("~"), ".cache")
+        try:
+            os.makedirs(cache, exist_ok=True)
+            return cache
+        except OSError:
+            return tmp
+    return tmp
+
+
+def default_copy_budget() -> int:
+    """A quarter of the free space where the copies go: the C++ default_copy_budget."""
+    import shutil
+
+    try:
+        return shutil.disk_usage(copy_root()).free // 4
     except OSError:
         return 0
 
@@ -111,7 +137,7 @@ class FrameSource:
             return
         try:
             if self._folder is None:
-                self._folder = tempfile.TemporaryDirectory(prefix="meshseq-frames-")
+                self._folder = tempfile.TemporaryDirectory(prefix="meshseq-frames-", dir=copy_root())
             pv = os.path.join(self._folder.name, f"frame_{k}.V.npy")
             pf = os.path.join(self._folder.name, f"frame_{k}.F.npy")
             np.save(pv, V)
