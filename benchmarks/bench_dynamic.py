@@ -85,7 +85,7 @@ def horse(args) -> int | None:
     print(f"  t_static {thr['t_static'] / diag:.5f}, t_transf {thr['t_transf'] / diag:.5f} of the diagonal; "
           f"{len(final)} clusters ({', '.join(sorted(c['kind'] for c in final))})")
     print(f"  reconstruction RMSE (fraction of diagonal): per-frame fit of the final clusters {err['direct']:.4%}, "
-          f"their per-step fits composed {err['accumulated']:.4%}, on-the-fly (segmentation.json) "
+          f"their per-step fits composed {err['accumulated']:.4%}, segmentation.json (over steps 1..N-1) "
           f"{result.document['reconstruction_rmse']:.4%}")
     if not args.skip_dem_bones:
         dem_bones(frames, F, diag, [20, len(final)])

@@ -7,6 +7,7 @@ import sys
 import meshseq
 import numpy as np
 import pytest
+from meshseq import synthetic
 from meshseq.output.png import decode_png_size
 
 
@@ -107,3 +108,30 @@ def test_cpp_executable_agrees_with_python(tmp_path, obj_sequence):
     assert cpp["parameters"]["t_transf"] == pytest.approx(py.parameters["t_transf"])
     rec = read_ply_cluster(tmp_path / "c" / "frames" / "frame_0000.ply")
     assert np.array_equal(rec["cluster"], py.labels[0])
+
+
+def test_reconstruction_figure_is_the_reported_motions_replayed():
+    """reconstruction_rmse is frame 0 re-posed, step by step, by the motions segmentation.json
+    reports for the final clusters: replaying them gives the same figure. On the noisy tube the
+    whole-sequence stage moves boundaries, so the final clusters are not those of every step."""
+    from conftest import NOISY
+
+    seq = synthetic.articulated_tube(frames=8, vertices=2000, seed=1, **NOISY)
+    result = meshseq.segment(seq.frames)
+    doc, labels = result.document, np.asarray(result.labels[0])
+    V = [f[0] for f in seq.frames]
+    X = V[0].copy()
+    sq, count = 0.0, 0
+    for i in range(len(V) - 1):
+        for c in doc["clusters"]:
+            if not c["final"]:
+                continue
+            sel = labels == c["id"]
+            m = next((m for m in c["motions"] if m["frame"] == i), None)
+            if m is not None:
+                L = np.array(m.get("linear", m["rotation"]))
+                X[sel] = X[sel] @ L.T + np.array(m["translation"])
+        sq += ((X - V[i + 1]) ** 2).sum()
+        count += len(X)
+    diag = np.linalg.norm(V[0].max(0) - V[0].min(0))
+    assert np.sqrt(sq / count) / diag == pytest.approx(doc["reconstruction_rmse"], rel=1e-4)

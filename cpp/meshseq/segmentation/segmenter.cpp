@@ -280,13 +280,8 @@ void Segmenter::add_step(const std::vector<Eigen::Vector3d>& X, const std::vecto
       events_.push_back(Event{Event::Type::created, step_, c.id, r.parent, c.kind, c.kind});
     r.kind = c.kind;
     if (c.kind != ClusterKind::static_) r.motions.push_back(StepMotion{step_, c.kind, c.motion.uncentred(centre_)});
-    for (int v : c.members) {
-      const VertexIndex vi(static_cast<Mesh::size_type>(v));
-      cluster_[vi] = c.id;
-      const Eigen::Vector3d z = c.motion.apply(eig(reposed_[vi]) - centre_);
-      reposed_[vi] = pt(z + centre_);
-      sse_ += (z - Yc[v]).squaredNorm();
-    }
+    for (int v : c.members) cluster_[VertexIndex(static_cast<Mesh::size_type>(v))] = c.id;
+    repose(c.members, c.motion, Yc);
   }
   sse_count_ += static_cast<double>(n);
   ++step_;
@@ -364,6 +359,10 @@ void Segmenter::begin_refit() {
     for (const auto& m : records_[c.id].motions) kinds[m.frame] = m.kind;
     records_[c.id].motions.clear();
   }
+  // The re-posing starts again from frame 0, now with the final clusters' motions.
+  for (auto v : mesh_.vertices()) reposed_[v] = mesh_.point(v);
+  sse_ = 0.0;
+  sse_count_ = 0.0;
   refit_ = 0;
 }
 
@@ -377,28 +376,53 @@ void Segmenter::refit_step(const std::vector<Eigen::Vector3d>& X, const std::vec
   }
   const StepPoints P{Xc, Yc};
   for (auto& c : live_) {
-    ClusterRecord& r = records_[c.id];
-    if (refit_ < r.first_frame) continue;
-    // The kind it had at this step: from its old motions, static before the first of them,
-    // else its kind now.
-    const auto& kinds = old_kinds_[c.id];
-    const auto at = kinds.find(refit_);
-    const ClusterKind kind = at != kinds.end()                             ? at->second
-                             : !kinds.empty() && refit_ < kinds.begin()->first ? ClusterKind::static_
-                                                                              : r.kind;
-    if (kind == ClusterKind::static_) continue;
-    r.motions.push_back(StepMotion{refit_, kind, fit_motion(kind, sums_of(c.members, P)).uncentred(centre_)});
+    const ClusterKind kind = kind_at(c.id, refit_);
+    const Motion m = kind == ClusterKind::static_ ? Motion{} : fit_motion(kind, sums_of(c.members, P));
+    if (kind != ClusterKind::static_) records_[c.id].motions.push_back(StepMotion{refit_, kind, m.uncentred(centre_)});
+    repose(c.members, m, Yc);
   }
+  sse_count_ += static_cast<double>(adj_.size());
   if (++refit_ == step_) {
     refit_ = -1;
     old_kinds_.clear();
   }
 }
 
+// The kind a cluster moved by at a step, while refitting: from its own motions of the steps,
+// static at its steps without one; before its first step, its parent's (the region it was part
+// of then), static before any.
+ClusterKind Segmenter::kind_at(int id, int step) const {
+  for (; id >= 0; id = records_[id].parent) {
+    const ClusterRecord& r = records_[id];
+    if (step < r.first_frame) continue;
+    const auto old = old_kinds_.find(id);
+    if (old == old_kinds_.end()) {  // an ancestor: its motions as the steps recorded them
+      for (const auto& m : r.motions)
+        if (m.frame == step) return m.kind;
+      return ClusterKind::static_;
+    }
+    // A moving piece the whole-sequence stage cut has no steps of its own: its parent's are its.
+    if (old->second.empty() && r.kind != ClusterKind::static_) continue;
+    const auto at = old->second.find(step);
+    return at != old->second.end() ? at->second : ClusterKind::static_;
+  }
+  return ClusterKind::static_;
+}
+
 std::vector<int> Segmenter::labels() const {
   std::vector<int> out(adj_.size(), -1);
   for (auto v : mesh_.vertices()) out[v.idx()] = cluster_[v];
   return out;
+}
+
+// Frame 0 re-posed by one more step: every member moved by m, and its distance to Y counted.
+void Segmenter::repose(const std::vector<int>& members, const Motion& m, const Points& Y) {
+  for (int v : members) {
+    const VertexIndex vi(static_cast<Mesh::size_type>(v));
+    const Eigen::Vector3d z = m.apply(eig(reposed_[vi]) - centre_);
+    reposed_[vi] = pt(z + centre_);
+    sse_ += (z - Y[v]).squaredNorm();
+  }
 }
 
 double Segmenter::reconstruction_rmse() const { return sse_count_ > 0 ? std::sqrt(sse_ / sse_count_) : 0.0; }

@@ -13,7 +13,9 @@
 //               size 0 for one made and merged away at the same step;
 //               events(): creations and kind changes, in step order;
 //               reconstruction_rmse(): frame 0 re-posed step by step by the motion of
-//               each vertex's cluster, RMS distance to X + D over all steps.
+//               each vertex's cluster, RMS distance to X + D over all steps: the clusters
+//               of each step as it was taken, or, after a refit (begin_refit, refit_step),
+//               the final clusters' refitted motions.
 // Per-vertex data are property maps of mesh(): "v:tracked" (Point3), "v:displacement"
 // (Vector3), "v:cluster" (int), "v:reposed" (Point3). Memory holds frame 0 and one step.
 #pragma once
@@ -71,8 +73,10 @@ class Segmenter {
   // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
   // the steps did not see it) and a creation event. Then refit the motions.
   void apply_split(const std::vector<int>& labels, const Split& s);
-  // Refit the recorded per-step motions of the final clusters to their final vertices: call
-  // begin_refit(), then refit_step(X, D) for every step in order, as add_step was called.
+  // Refit the recorded per-step motions of the final clusters to their final vertices, at
+  // every step they moved (before a cluster's first step, by its parent's kind then), and
+  // re-pose frame 0 with them: call begin_refit(), then refit_step(X, D) for every step in
+  // order, as add_step was called.
   void begin_refit();
   void refit_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<int> labels() const;
@@ -98,6 +102,8 @@ class Segmenter {
   void refine(const StepPoints& P, std::vector<char>& touched);
   void merge_small(const StepPoints& P, std::vector<char>& touched);
   bool relax(const StepPoints& P, std::vector<char>& touched);
+  void repose(const std::vector<int>& members, const Motion& m, const Points& Y);
+  ClusterKind kind_at(int id, int step) const;
   std::vector<std::vector<int>> neighbour_slots(const std::vector<int>& slot_of) const;
 
   Params p_;

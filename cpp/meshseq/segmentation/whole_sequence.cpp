@@ -24,7 +24,6 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   auto tick = [&](const char* stage) {
     if (progress) progress(stage, ++passes);
   };
-  bool changed = false;
   const std::size_t min_size = static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(X0.size())));
   auto relax = [&] {
     if (p.relax_rounds <= 0) return;
@@ -45,10 +44,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       moved += m;
       if (m == 0) break;
     }
-    if (moved > 0) {
-      seg.adopt_labels(r.labels());
-      changed = true;
-    }
+    if (moved > 0) seg.adopt_labels(r.labels());
   };
   relax();
 
@@ -68,14 +64,13 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (!search.split()) break;
     seg.apply_split(search.labels(), *search.split());
     splits.push_back(*search.split());
-    changed = true;
     relax();
   }
-  if (changed) {
-    seg.begin_refit();
-    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { seg.refit_step(X, D); });
-    tick("motions");
-  }
+  // The motions of the final clusters, and the reconstruction figure with them, even when
+  // nothing changed here: the clusters of the early steps are not the final ones.
+  seg.begin_refit();
+  steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { seg.refit_step(X, D); });
+  tick("motions");
   return splits;
 }
 

@@ -9,7 +9,8 @@
 //    made clusters): make the new part (cut from one cluster, or from between two) that gains
 //    most when it gains more than the cheapest merge would lose; each is followed by the
 //    relaxation again.
-// 3. If any label changed, the recorded per-step motions are refitted to the final clusters.
+// 3. The recorded per-step motions are refitted to the final clusters, and frame 0 re-posed
+//    by them (Segmenter::reconstruction_rmse).
 //
 // seg         a Segmenter that has taken every step; changed in place.
 // X0          frame-0 positions.
