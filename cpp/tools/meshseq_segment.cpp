@@ -261,13 +261,15 @@ int main(int argc, char** argv) {
           progress(po, "segmenting", i + 1, steps);
         },
         matched ? &tracks : nullptr);
+    // Frame k >= 1 as read for every pass after the first: checked against frame 0 when dynamic.
+    auto mesh_at = [&](std::size_t k) { return matched ? frames.get(k) : frame(frames, k, f0); };
     if (p.relax_rounds > 0 || p.splits != 0) {
       // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
       // pass (through the tracking when matched; from the cache's binary copies, not parsed
       // again), and the steps for the refit.
       const PositionsPass positions = [&](const PointsUse& use) {
         for (std::size_t k = 1; k < files.size(); ++k) {
-          const TriangleMesh m = matched ? frames.get(k) : frame(frames, k, f0);
+          const TriangleMesh m = mesh_at(k);
           if (!matched) {
             use(m.V);
             continue;
@@ -292,7 +294,7 @@ int main(int argc, char** argv) {
 
     std::filesystem::create_directory(out.path("frames"));
     for (std::size_t k = 0; k < files.size(); ++k) {
-      const TriangleMesh m = k == 0 ? f0 : matched ? frames.get(k) : frame(frames, k, f0);
+      const TriangleMesh m = k == 0 ? f0 : mesh_at(k);
       const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);

@@ -61,7 +61,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"neighbours\": " << p.neighbours << ",\n    \"min_cluster\": " << num(p.min_cluster) << ",\n";
   o << "    \"relax_rounds\": " << p.relax_rounds << ",\n    \"splits\": " << p.splits << ",\n";
   o << "    \"min_cluster_vertices\": "
-    << static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(seg.adjacency().size()))) << ",\n";
+    << p.min_cluster_vertices(seg.adjacency().size()) << ",\n";
   const Thresholds& t = r.thresholds;
   o << "    \"derived\": {\n";
   o << "      \"t_static\": "

@@ -12,12 +12,16 @@
 //              neighbour whose motion fits them best (paper: 3 %)
 // relax_rounds rounds of SequenceRelaxation after the last step (one pass over the frames
 //              each; 0: the paper's per-step boundaries unchanged)
-// splits       most whole-sequence splits after it (PartSplit: the cluster that gains most,
-//              when it gains more than the cheapest merge of two clusters would lose);
-//              -1: while one pays; 0: none
+// splits       most whole-sequence splits after it (PartSplit: the new part that gains most,
+//              cut from one cluster or from between two, when it gains more than the
+//              cheapest merge of two clusters would lose); -1: while one pays; 0: none
+// min_cluster_vertices(n)  min_cluster of n vertices, as a vertex count (rounded up)
 // The command line takes t_static and t_transf as fractions of frame 0's bounding-box
 // diagonal and resolves them; this struct always holds input units.
 #pragma once
+#include <cmath>
+#include <cstddef>
+
 #include "meshseq/fit/residuals.h"
 
 namespace meshseq {
@@ -30,6 +34,10 @@ struct Params {
   double min_cluster = 0.03;
   int relax_rounds = 2;
   int splits = -1;
+
+  std::size_t min_cluster_vertices(std::size_t n) const {
+    return static_cast<std::size_t>(std::ceil(min_cluster * static_cast<double>(n)));
+  }
 };
 
 }  // namespace meshseq

@@ -89,7 +89,7 @@ void PartSplit::add_candidate(std::vector<int> clusters, std::vector<int> member
 // vertex its cluster explains worst. A piece between: every pair of adjacent moving clusters of
 // one kind big enough for three; the piece starts as the vertices of either on their common
 // boundary, grown ring by ring inside the pair until it has min_size.
-void PartSplit::start_candidates() {
+void PartSplit::start_candidates(const std::set<std::pair<int, int>>& pairs) {
   std::map<int, std::vector<int>> members;
   slot_.assign(labels_.size(), -1);
   for (std::size_t v = 0; v < labels_.size(); ++v) {
@@ -120,12 +120,6 @@ void PartSplit::start_candidates() {
     add_candidate({id}, m, std::move(side));
     if (upper_bound(candidates_.back()) <= loss_) candidates_.pop_back();  // could never pay
   }
-  std::set<std::pair<int, int>> pairs;
-  for (std::size_t v = 0; v < labels_.size(); ++v)
-    for (int u : adj_.neighbours(static_cast<int>(v))) {
-      const int a = labels_[v], b = labels_[u];
-      if (a < b && kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
-    }
   for (const auto& [a, b] : pairs) {
     const auto& ma = members.at(a);
     const auto& mb = members.at(b);
@@ -193,8 +187,9 @@ bool PartSplit::reassign(Candidate& c) {
 bool PartSplit::end_pass() {
   frame_ = 0;
   if (pass_++ == 0) {
-    price_merges();
-    start_candidates();
+    const auto pairs = adjacent_moving_pairs();
+    price_merges(pairs);
+    start_candidates(pairs);
     if (candidates_.empty()) {
       decide();
       return false;
@@ -267,15 +262,21 @@ double PartSplit::upper_bound(const Candidate& c) const {
   return g;
 }
 
-// The cheapest merge of two adjacent moving clusters of one kind (two static clusters merge
-// for nothing under the identity: no yardstick), from the sums of pass 0.
-void PartSplit::price_merges() {
+// The pairs of adjacent moving clusters of one kind: the merges that price the yardstick (two
+// static clusters merge for nothing under the identity: no yardstick) and the pairs a piece
+// between may be cut from.
+std::set<std::pair<int, int>> PartSplit::adjacent_moving_pairs() const {
   std::set<std::pair<int, int>> pairs;
   for (std::size_t v = 0; v < labels_.size(); ++v)
     for (int u : adj_.neighbours(static_cast<int>(v))) {
       const int a = labels_[v], b = labels_[u];
       if (a < b && kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
     }
+  return pairs;
+}
+
+// The cheapest of those merges, from the sums of pass 0.
+void PartSplit::price_merges(const std::set<std::pair<int, int>>& pairs) {
   loss_ = std::numeric_limits<double>::infinity();
   for (const auto& [a, b] : pairs) {
     const ClusterKind kind = kind_of_.at(a);

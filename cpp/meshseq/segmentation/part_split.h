@@ -30,6 +30,8 @@
 #pragma once
 #include <map>
 #include <optional>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "meshseq/fit/centred_points.h"
@@ -73,11 +75,12 @@ class PartSplit {
     int sides() const { return clusters.size() == 1 ? 2 : 3; }
   };
   void add_candidate(std::vector<int> clusters, std::vector<int> members, std::vector<char> side);
-  void start_candidates();
+  std::set<std::pair<int, int>> adjacent_moving_pairs() const;
+  void start_candidates(const std::set<std::pair<int, int>>& pairs);
   bool reassign(Candidate& c);
   double gain_of(const Candidate& c) const;
   double upper_bound(const Candidate& c) const;
-  void price_merges();
+  void price_merges(const std::set<std::pair<int, int>>& pairs);
   void decide();
 
   Adjacency adj_;  // a copy: the search may outlive the caller's

@@ -134,7 +134,7 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
     // previous motion explains best (for a rigid cluster: E_T under it; matching error can
     // push every piece over t_transf, and the piece whose motion went on is still the
     // closest); then the largest (its kind change recorded).
-    const std::size_t min_size = static_cast<std::size_t>(std::ceil(p_.min_cluster * static_cast<double>(adj_.size())));
+    const std::size_t min_size = p_.min_cluster_vertices(adj_.size());
     int keep = -1, keep_rank = -1;
     double keep_score = 0.0;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -170,7 +170,7 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
 // motion maps them best (largest residual), smallest first (paper 4.4).
 void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
   const std::size_t n = adj_.size();
-  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p_.min_cluster * static_cast<double>(n)));
+  const std::size_t min_size = p_.min_cluster_vertices(n);
   std::vector<int> slot_of(n, -1);
   for (std::size_t s = 0; s < live_.size(); ++s)
     for (int v : live_[s].members) slot_of[v] = static_cast<int>(s);

@@ -67,14 +67,25 @@ void SequenceRelaxation::add(const CentredPoints& from, const std::vector<Eigen:
   }
 }
 
-std::size_t SequenceRelaxation::end_round() {
+// Vertex -> its index among the band's vertices (-1 outside the band).
+std::vector<int> SequenceRelaxation::band_slots() const {
   std::vector<int> slot(labels_.size(), -1);
   for (std::size_t k = 0; k < band_vertices_.size(); ++k) slot[band_vertices_[k]] = static_cast<int>(k);
-  auto cost = [&](int v, int id) {
+  return slot;
+}
+
+// The summed squared residual of band vertex v (slot[v] >= 0 or not scored) under cluster id's
+// motions, or `missing` when that cluster was not scored for it.
+double SequenceRelaxation::band_cost(const std::vector<int>& slot, int v, int id, double missing) const {
+  if (slot[v] >= 0)
     for (const auto& [l, c] : costs_[slot[v]])
       if (l == id) return c;
-    return -1.0;
-  };
+  return missing;
+}
+
+std::size_t SequenceRelaxation::end_round() {
+  const std::vector<int> slot = band_slots();
+  auto cost = [&](int v, int id) { return band_cost(slot, v, id, -1.0); };
   const std::vector<int> before = labels_;
   // A cluster of at least min_size does not give vertices away below it (the min_cluster rule).
   std::map<int, std::size_t> size;
@@ -130,13 +141,9 @@ void SequenceRelaxation::dissolve_shrunk(const std::vector<int>& before) {
   for (const auto& [id, n] : now)
     if (n < min_size_ && was[id] >= min_size_ && n < was[id]) gone.insert(id);
   if (gone.empty()) return;
-  std::vector<int> slot(labels_.size(), -1);
-  for (std::size_t k = 0; k < band_vertices_.size(); ++k) slot[band_vertices_[k]] = static_cast<int>(k);
-  auto cost = [&](int v, int id) {
-    if (slot[v] >= 0)
-      for (const auto& [l, c] : costs_[slot[v]])
-        if (l == id) return c;
-    return std::numeric_limits<double>::infinity();  // not scored: any scored cluster first
+  const std::vector<int> slot = band_slots();
+  auto cost = [&](int v, int id) {  // not scored: any scored cluster first
+    return band_cost(slot, v, id, std::numeric_limits<double>::infinity());
   };
   for (bool left = true; left;) {
     left = false;

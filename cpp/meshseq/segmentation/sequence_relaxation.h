@@ -56,6 +56,8 @@ class SequenceRelaxation {
   void prepare_band();
   void add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to);
   void dissolve_shrunk(const std::vector<int>& before);
+  std::vector<int> band_slots() const;
+  double band_cost(const std::vector<int>& slot, int v, int id, double missing) const;
 };
 
 }  // namespace meshseq

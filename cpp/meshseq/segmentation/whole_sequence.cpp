@@ -1,6 +1,5 @@
 #include "meshseq/segmentation/whole_sequence.h"
 
-#include <cmath>
 #include <map>
 #include <set>
 
@@ -24,7 +23,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   auto tick = [&](const char* stage) {
     if (progress) progress(stage, ++passes);
   };
-  const std::size_t min_size = static_cast<std::size_t>(std::ceil(p.min_cluster * static_cast<double>(X0.size())));
+  const std::size_t min_size = p.min_cluster_vertices(X0.size());
   auto relax = [&] {
     if (p.relax_rounds <= 0) return;
     SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0, 3, min_size);

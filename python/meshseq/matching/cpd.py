@@ -233,7 +233,7 @@ def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: floa
     Phi = field.features(Yn)
     T = Yn + field.at(Phi)
     tree = cKDTree(Xn)
-    # The subsample's sigma is larger than the full sets' spacing allows: restart it here.
+    # The coarse sets' sigma is larger than the full sets' spacing allows: restart it here.
     d, _ = tree.query(T, k=1)
     sigma2 = min(sigma2, max(float((d * d).mean()) / 3.0, 1e-10)) if converged else sigma2
     K = min(neighbours, len(Xn))

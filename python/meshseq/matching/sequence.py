@@ -76,11 +76,9 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> No
         i = q["pair"]
         if not q["failed"] or i == 0:
             continue
-        V_prev, _ = _load(src.spec(i - 1))
-        V, F = _load(src.spec(i))
-        Vn, Fn = _load(src.spec(i + 1))
-        if len(store.map(i - 1)) != len(V_prev):
-            continue
+        V_prev, _ = src.mesh(i - 1)
+        V, F = src.mesh(i)
+        Vn, Fn = src.mesh(i + 1)
         m = match_pair(V, F, Vn, Fn, options, start=predicted_motion(V, V_prev, store.displacement(i - 1)))
         m.quality["retried"] = True
         if _score({"failed": m.failed, **m.quality}) < _score(q):
