@@ -72,16 +72,6 @@ py::array_t<double> from_vector(const Eigen::Vector3d& v) {
   return a;
 }
 
-// A method taking one (n, 3) array, run without the GIL.
-template <class T>
-auto points_method(void (T::*method)(const std::vector<Eigen::Vector3d>&)) {
-  return [method](T& self, const F64& X) {
-    const auto x = to_points(X, "X");
-    py::gil_scoped_release nogil;
-    (self.*method)(x);
-  };
-}
-
 FitSums sums_of_arrays(const F64& X, const F64& Y) {
   const auto x = to_points(X, "X"), y = to_points(Y, "Y");
   if (x.size() != y.size()) throw std::invalid_argument("X and Y must have the same length");
@@ -346,10 +336,6 @@ PYBIND11_MODULE(_core, mod) {
           "Step i: X (n,3) positions at frame i of the frame-0 vertices, D (n,3) their displacements.")
       .def_property_readonly("steps", &Segmenter::steps)
       .def_property_readonly("params", &Segmenter::params)
-      .def(
-          "adopt_labels",
-          [](Segmenter& s, const I32& labels) { s.adopt_labels(std::vector<int>(labels.data(), labels.data() + labels.size())); },
-          py::arg("labels"))
       .def("labels", [](const Segmenter& s) { auto l = s.labels(); return py::array_t<int>(l.size(), l.data()); })
       .def("reconstruction_rmse", &Segmenter::reconstruction_rmse)
       .def("clusters", [](const Segmenter& s) {
