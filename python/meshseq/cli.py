@@ -62,15 +62,21 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
 
 
 def _match_options(p: argparse.ArgumentParser) -> None:
+    """CPD's options, with MatchOptions' defaults (the one place they are set)."""
+    from .matching.pair import PROJECTIONS, MatchOptions
+
+    d = MatchOptions()
     g = p.add_argument_group("registration (CPD, normalised coordinates; Myronenko & Song 2010)")
-    g.add_argument("--beta", type=float, default=2.0, help="width of the smoothing kernel (default 2)")
-    g.add_argument("--lambda", dest="lam", type=float, default=2.0, help="smoothness weight (default 2)")
-    g.add_argument("--w", type=float, default=0.1, help="outlier weight, in [0, 1) (default 0.1)")
-    g.add_argument("--tol", type=float, default=1e-5, help="relative tolerance on the objective (default 1e-5)")
-    g.add_argument("--max-iter", type=int, default=150, help="iteration cap (default 150)")
-    g.add_argument("--projection", choices=("closest", "tangent"), default="closest",
+    g.add_argument("--beta", type=float, default=d.beta, help="width of the smoothing kernel (default %(default)g)")
+    g.add_argument("--lambda", dest="lam", type=float, default=d.lam, help="smoothness weight (default %(default)g)")
+    g.add_argument("--w", type=float, default=d.w, help="outlier weight, in [0, 1) (default %(default)g)")
+    g.add_argument("--tol", type=float, default=d.tol,
+                   help="relative tolerance on the objective (default %(default)g)")
+    g.add_argument("--max-iter", type=int, default=d.max_iter, help="iteration cap (default %(default)d)")
+    g.add_argument("--projection", choices=PROJECTIONS, default=d.projection,
                    help="onto the next surface: exact closest point (default) or the paper's tangent plane")
-    g.add_argument("--workers", type=int, default=0, help="worker processes over frame pairs (default: one a core)")
+    g.add_argument("--workers", type=int, default=d.workers,
+                   help="worker processes over frame pairs (default: one a core)")
 
 
 def _options(args):
