@@ -239,6 +239,7 @@ def test_saved_matching_is_read_by_both_programs(tmp_path):
     a = json.loads((tmp_path / "py" / "segmentation.json").read_text())
     b = json.loads((tmp_path / "cpp" / "segmentation.json").read_text())
     assert a["final_clusters"] == b["final_clusters"] and a["vertex_counts"] == b["vertex_counts"]
+    assert a["parameters"]["merge_limit"] == b["parameters"]["merge_limit"] == 1.0 and a["merges"] == b["merges"]
     labels = np.load(tmp_path / "py" / "labels.npz")
     from test_outputs import read_ply_cluster
 

@@ -95,6 +95,7 @@ py::dict motion_dict(const Motion& m) {
 PYBIND11_MODULE(_core, mod) {
   mod.doc() = "meshseq C++ core: mesh I/O, Horn fits, segmentation, projection, remapping";
   py::register_exception<MeshError>(mod, "MeshError", PyExc_ValueError);
+  mod.attr("MERGE_LIMIT") = kMergeLimit;
 
   mod.def(
       "read_mesh",
@@ -264,6 +265,7 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("neighbours", &Params::neighbours)
       .def_readwrite("min_cluster", &Params::min_cluster)
       .def_readwrite("relax_rounds", &Params::relax_rounds)
+      .def_readwrite("merge_limit", &Params::merge_limit)
       .def_readwrite("splits", &Params::splits);
 
   py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
@@ -316,7 +318,8 @@ PYBIND11_MODULE(_core, mod) {
       },
       py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
       py::arg("registered") = false,
-      "After the last step: boundary relaxation and whole-sequence splits of parts, then\n"
+      "After the last step: boundary relaxation, whole-sequence merges (a registered sequence) and\n"
+      "splits of parts, then\n"
       "motions refitted (meshseq/segmentation/whole_sequence.h). positions() iterates the (n,3)\n"
       "positions of the frame-0 vertices at frames 1..N-1; steps() the (X, D) of every step, as\n"
       "add_step took them; progress(stage, pass) is called after each pass; registered: the steps\n"

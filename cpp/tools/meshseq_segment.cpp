@@ -50,6 +50,7 @@ struct Options {
   int neighbours = 3;
   double min_cluster = 0.03;
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
+  std::optional<double> merge_limit;  // default: kMergeLimit with a matching, 0 for a dynamic mesh
   std::optional<int> splits;         // default: -1 (until none pays) for a dynamic mesh, 0 with a matching
   bool quiet = false;
 };
@@ -57,7 +58,8 @@ struct Options {
 const char* kUsage =
     "usage: meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]\n"
     "                       [--error average|max|difference] [--neighbours N] [--min-cluster F]\n"
-    "                       [--relax-rounds N] [--splits N] [--matching MATCHDIR] [--quiet]\n";
+    "                       [--relax-rounds N] [--merge-limit F] [--splits N] [--matching MATCHDIR]\n"
+    "                       [--quiet]\n";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "meshseq-segment: " << what << "\n" << kUsage;
@@ -102,6 +104,8 @@ Options parse(int argc, char** argv) {
       o.min_cluster = number(a, value());
     } else if (a == "--relax-rounds") {
       o.relax_rounds = static_cast<int>(number(a, value()));
+    } else if (a == "--merge-limit") {
+      o.merge_limit = number(a, value());
     } else if (a == "--splits") {
       o.splits = static_cast<int>(number(a, value()));
     } else if (a == "--matching") {
@@ -121,6 +125,7 @@ Options parse(int argc, char** argv) {
   if (o.neighbours < 0) usage_error("--neighbours must be >= 0");
   if (o.relax_rounds && *o.relax_rounds < 0) usage_error("--relax-rounds must be >= 0");
   if (o.splits && *o.splits < -1) usage_error("--splits must be >= -1");
+  if (o.merge_limit && *o.merge_limit < 0) usage_error("--merge-limit must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
@@ -224,6 +229,7 @@ int main(int argc, char** argv) {
     p.min_cluster = o.min_cluster;
     p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
     p.splits = o.splits ? *o.splits : matched ? 0 : -1;
+    p.merge_limit = o.merge_limit ? *o.merge_limit : matched ? kMergeLimit : 0.0;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.
     auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
@@ -263,7 +269,7 @@ int main(int argc, char** argv) {
         matched ? &tracks : nullptr);
     // Frame k >= 1 as read for every pass after the first: checked against frame 0 when dynamic.
     auto mesh_at = [&](std::size_t k) { return matched ? frames.get(k) : frame(frames, k, f0); };
-    if (p.relax_rounds > 0 || p.splits != 0) {
+    if (p.relax_rounds > 0 || p.splits != 0 || p.merge_limit > 0) {
       // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
       // pass (through the tracking when matched; from the cache's binary copies, not parsed
       // again), and the steps for the refit.

@@ -10,6 +10,8 @@ I32 = npt.NDArray[np.int32]
 
 class MeshError(ValueError): ...
 
+MERGE_LIMIT: float
+
 def read_mesh(path: str) -> tuple[F64, I32]: ...
 def expand_inputs(args: list[str]) -> list[str]: ...
 def write_ply(path: str, vertices: F64, triangles: I32, cluster: I32, colours: npt.NDArray[np.uint8]) -> None: ...
@@ -36,6 +38,7 @@ class Params:
     neighbours: int
     min_cluster: float
     relax_rounds: int
+    merge_limit: float
     splits: int
     def __init__(self) -> None: ...
 

@@ -52,6 +52,10 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--relax-rounds", type=int, default=None,
                    help="rounds of boundary relaxation over the whole sequence (default 2; a registered sequence "
                         "relaxes on every step's motion; 0 keeps the per-step boundaries)")
+    p.add_argument("--merge-limit", type=float, default=None,
+                   help="adjacent clusters whose motions over the sequence never differ by more than this many "
+                        "times what the steps' registration errors could make are merged (default 1 for a "
+                        "registered sequence, 0 for a dynamic mesh; 0: none)")
     p.add_argument("--splits", type=int, default=None,
                    help="most whole-sequence splits after the relaxation: a part, cut from one cluster or from "
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
@@ -141,6 +145,8 @@ def run_segment(args) -> int:
         raise SystemExit("meshseq: --relax-rounds must be >= 0")
     if args.splits is not None and args.splits < -1:
         raise SystemExit("meshseq: --splits must be >= -1")
+    if args.merge_limit is not None and not args.merge_limit >= 0:
+        raise SystemExit("meshseq: --merge-limit must be >= 0")
     stage = _core.OutputDir(os.fspath(args.output))  # refuses an unwritable OUT before any work
     try:
         if not args.inputs and args.matching in ("auto", "identity", "cpd"):
@@ -149,7 +155,8 @@ def run_segment(args) -> int:
             warnings.simplefilter("always")
             result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
                              error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
-                             relax_rounds=args.relax_rounds, splits=args.splits, matching=args.matching,
+                             relax_rounds=args.relax_rounds, merge_limit=args.merge_limit,
+                             splits=args.splits, matching=args.matching,
                              match_options=_options(args),
                              progress=not args.quiet)
         _registration_warnings(caught)

@@ -59,7 +59,8 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"t_transf\": " << num(p.t_transf) << ",\n    \"t_transf_fraction\": " << num(p.t_transf / d) << ",\n";
   o << "    \"error\": " << json_string(to_string(p.error)) << ",\n";
   o << "    \"neighbours\": " << p.neighbours << ",\n    \"min_cluster\": " << num(p.min_cluster) << ",\n";
-  o << "    \"relax_rounds\": " << p.relax_rounds << ",\n    \"splits\": " << p.splits << ",\n";
+  o << "    \"relax_rounds\": " << p.relax_rounds << ",\n    \"merge_limit\": " << num(p.merge_limit) << ",\n";
+  o << "    \"splits\": " << p.splits << ",\n";
   o << "    \"min_cluster_vertices\": "
     << p.min_cluster_vertices(seg.adjacency().size()) << ",\n";
   const Thresholds& t = r.thresholds;
@@ -128,6 +129,14 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << (first ? "\n" : ",\n") << "    {\"parent\": " << w.parent << ", \"piece\": " << w.piece << ", \"between\": "
       << (w.between < 0 ? std::string("null") : std::to_string(w.between)) << ", \"first_frame\": " << w.first_frame << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": ["
       << w.weakest[0] << ", " << w.weakest[1] << "], \"loss\": " << num(w.loss / (d * d)) << "}";
+    first = false;
+  }
+  o << (first ? "]" : "\n  ]");
+  o << ",\n  \"merges\": [";
+  first = true;
+  for (const auto& m : seg.merges()) {
+    o << (first ? "\n" : ",\n") << "    {\"cluster\": " << m.cluster << ", \"into\": " << m.into
+      << ", \"ratio\": " << num(m.ratio) << "}";
     first = false;
   }
   o << (first ? "]" : "\n  ]");

@@ -1,6 +1,6 @@
 // Params: every option of the segmentation, one name from the command line
 // (--t-static, --t-transf, --error, --neighbours, --min-cluster,
-// --relax-rounds, --splits) to this struct.
+// --relax-rounds, --merge-limit, --splits) to this struct.
 //
 // t_static     a vertex is static when its displacement norm is below it (input units)
 // t_transf     largest residual tolerated for a point of a rigid or stretched cluster
@@ -12,6 +12,9 @@
 //              neighbour whose motion fits them best (paper: 3 %)
 // relax_rounds rounds of SequenceRelaxation after the last step (one pass over the frames
 //              each; 0: the paper's per-step boundaries unchanged)
+// merge_limit  after the relaxation, adjacent clusters whose motions composed over the
+//              sequence differ by less than merge_limit x what the steps' errors add up to
+//              are merged (SequenceMerge; the error of one step is step_error()); 0: none
 // splits       most whole-sequence splits after it (PartSplit: the new part that gains most,
 //              cut from one cluster or from between two, when it gains more than the
 //              cheapest merge of two clusters would lose); -1: while one pays; 0: none
@@ -26,6 +29,11 @@
 
 namespace meshseq {
 
+// The default merge_limit of a registered sequence: merge where the motions never differ by
+// more than the steps' errors could make (SequenceMerge's bound); 0 for a dynamic mesh, whose
+// vertices' noise is independent, so that no region of it looks like a part moving.
+inline constexpr double kMergeLimit = 1.0;
+
 struct Params {
   double t_static = 0.0;
   double t_transf = 0.0;
@@ -33,7 +41,13 @@ struct Params {
   int neighbours = 3;
   double min_cluster = 0.03;
   int relax_rounds = 2;
+  double merge_limit = 0.0;
   int splits = -1;
+
+  // The RMS error of one step's displacement implied by t_static: t_static is the 95th
+  // percentile of |e| (ThresholdEstimator), and for a Gaussian e that is 2.795 sigma per axis
+  // against an RMS of sqrt(3) sigma.
+  double step_error() const { return t_static * std::sqrt(3.0) / 2.795; }
 
   std::size_t min_cluster_vertices(std::size_t n) const {
     return static_cast<std::size_t>(std::ceil(min_cluster * static_cast<double>(n)));

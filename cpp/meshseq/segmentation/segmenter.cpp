@@ -352,6 +352,11 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
   adopt_labels(labels);
 }
 
+void Segmenter::apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m) {
+  merges_.insert(merges_.end(), m.begin(), m.end());
+  adopt_labels(labels);
+}
+
 void Segmenter::begin_refit() {
   old_kinds_.clear();
   for (const auto& c : live_) {

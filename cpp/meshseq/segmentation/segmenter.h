@@ -29,6 +29,7 @@
 #include "meshseq/segmentation/cluster_merging.h"
 #include "meshseq/segmentation/params.h"
 #include "meshseq/segmentation/part_split.h"
+#include "meshseq/segmentation/sequence_merge.h"
 
 namespace meshseq {
 
@@ -73,6 +74,8 @@ class Segmenter {
   // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
   // the steps did not see it) and a creation event. Then refit the motions.
   void apply_split(const std::vector<int>& labels, const Split& s);
+  // Take whole-sequence merges (SequenceMerge) with the labels they left.
+  void apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m);
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
   // every step they moved (before a cluster's first step, by its parent's kind then), and
   // re-pose frame 0 with them: call begin_refit(), then refit_step(X, D) for every step in
@@ -83,6 +86,7 @@ class Segmenter {
   const std::vector<ClusterRecord>& clusters() const { return records_; }
   const std::vector<Event>& events() const { return events_; }
   const std::vector<Split>& splits() const { return splits_; }
+  const std::vector<Merge>& merges() const { return merges_; }
   double reconstruction_rmse() const;
   const Params& params() const { return p_; }
   const Mesh& mesh() const { return mesh_; }
@@ -118,6 +122,7 @@ class Segmenter {
   std::vector<ClusterRecord> records_;
   std::vector<Event> events_;
   std::vector<Split> splits_;
+  std::vector<Merge> merges_;
   int step_ = 0;
   int refit_ = -1;  // the next step refit_step expects; -1 outside a refit
   std::map<int, std::map<int, ClusterKind>> old_kinds_;  // per final cluster, step -> kind, while refitting

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
 
 namespace meshseq {
@@ -12,6 +13,11 @@ std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
   std::map<int, ClusterKind> k;
   for (const auto& r : seg.clusters()) k[r.id] = r.kind;
   return k;
+}
+std::map<int, int> first_frames_of(const Segmenter& seg) {
+  std::map<int, int> f;
+  for (const auto& r : seg.clusters()) f[r.id] = r.first_frame;
+  return f;
 }
 }  // namespace
 
@@ -46,6 +52,17 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (moved > 0) seg.adopt_labels(r.labels());
   };
   relax();
+  if (p.merge_limit > 0.0 && p.t_static > 0.0) {
+    SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
+                    p.merge_limit);
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
+    tick("merges");
+    const auto merges = m.merge();
+    if (!merges.empty()) {
+      seg.apply_merges(m.labels(), merges);
+      relax();
+    }
+  }
 
   std::vector<Split> splits;
   const auto labels0 = seg.labels();

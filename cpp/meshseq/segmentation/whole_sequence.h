@@ -5,11 +5,14 @@
 //    move to where the motions from frame 0 to every frame put them; for a registered
 //    sequence (registered = true), where the motions of every step put them (its tracked
 //    positions drift from frame 0 on, each step's displacement does not).
-// 2. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
+// 2. SequenceMerge, when p.merge_limit > 0 (a registered sequence by default): adjacent
+//    clusters whose motions composed over the steps differ by no more than the steps' errors
+//    could make are merged (Segmenter::apply_merges), then the relaxation runs again.
+// 3. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
 //    made clusters): make the new part (cut from one cluster, or from between two) that gains
 //    most when it gains more than the cheapest merge would lose; each is followed by the
 //    relaxation again.
-// 3. The recorded per-step motions are refitted to the final clusters, and frame 0 re-posed
+// 4. The recorded per-step motions are refitted to the final clusters, and frame 0 re-posed
 //    by them (Segmenter::reconstruction_rmse).
 //
 // seg         a Segmenter that has taken every step; changed in place.

@@ -134,11 +134,11 @@ def _positions(src: FrameSource, store, n0: int):
 
 def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False) -> int:
     """The whole-sequence stage of a finished Segmenter (meshseq._core.finish_over_sequence):
-    boundary relaxation (seg.params.relax_rounds rounds), whole-sequence splits (seg.params.splits),
-    motions refitted. store is the MatchDir of a registered sequence, None for a dynamic mesh.
-    Returns the number of splits made."""
+    boundary relaxation (seg.params.relax_rounds rounds), whole-sequence merges
+    (seg.params.merge_limit), whole-sequence splits (seg.params.splits), motions refitted. store
+    is the MatchDir of a registered sequence, None for a dynamic mesh. Returns the number of splits made."""
     p = seg.params
-    if p.relax_rounds <= 0 and p.splits == 0:
+    if p.relax_rounds <= 0 and p.splits == 0 and p.merge_limit <= 0:
         return 0
     bar = Progress("whole sequence", 0, progress)
 
@@ -154,7 +154,8 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
 
 def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: Optional[float] = None,
             absolute: bool = False, error: Optional[str] = None, neighbours: int = 3,
-            min_cluster: float = 0.03, relax_rounds: Optional[int] = None, splits: Optional[int] = None,
+            min_cluster: float = 0.03, relax_rounds: Optional[int] = None, merge_limit: Optional[float] = None,
+            splits: Optional[int] = None,
             matching: str = "auto", match_options=None, progress: bool = False) -> Segmentation:
     """Segment a mesh sequence into static, stretched and rigid clusters.
 
@@ -171,6 +172,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  (one pass over the frames each; 0 keeps the per-step boundaries); None: 2. A
                  dynamic mesh relaxes on the motions since frame 0, a registered sequence on
                  every step's motion, as its tracked positions drift (docs/method.md).
+    merge_limit  after the relaxation, adjacent clusters whose motions composed over the sequence
+                 never differ by more than merge_limit x what the steps' registration errors could
+                 make are merged (SequenceMerge, docs/method.md; 0: none); None: 1 for a registered
+                 sequence, 0 for a dynamic mesh.
     splits       most whole-sequence splits after the relaxation: the new part (cut from one
                  cluster, or from between two) that explains the motions since frame 0 best is
                  made when it gains more than the cheapest merge of two clusters would lose
@@ -202,6 +207,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         raise ValueError("relax_rounds must be >= 0")
     if splits is not None and splits < -1:
         raise ValueError("splits must be >= -1")
+    if merge_limit is not None and not (np.isfinite(merge_limit) and merge_limit >= 0):
+        raise ValueError("merge_limit must be a number >= 0")
     for name, v in (("t_static", t_static), ("t_transf", t_transf)):
         if v is not None and not (np.isfinite(v) and v >= 0):
             raise ValueError(f"{name} must be a non-negative number")
@@ -236,6 +243,9 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     relax_derived = relax_rounds is None
     if relax_rounds is None:
         relax_rounds = 2
+    merge_derived = merge_limit is None
+    if merge_limit is None:
+        merge_limit = 0.0 if mode == "identity" else _core.MERGE_LIMIT
     splits_derived = splits is None
     if splits is None:
         splits = -1 if mode == "identity" else 0
@@ -257,6 +267,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         params.t_static, params.t_transf = ts, tt
         params.error, params.neighbours, params.min_cluster = error, int(neighbours), float(min_cluster)
         params.relax_rounds, params.splits = int(relax_rounds), int(splits)
+        params.merge_limit = float(merge_limit)
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
@@ -290,6 +301,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             f"{relax_rounds} for a {kind}" + (": on the motions since frame 0" if mode == "identity" else
                                               ": on every step's motion (tracked positions drift)")
             if relax_derived else None)
+        doc["parameters"]["derived"]["merge_limit"] = (
+            f"{merge_limit:g} for a {kind}" + (": its noise is independent per vertex" if mode == "identity" else
+                                               ": merge where the motions differ by no more than the steps' "
+                                               "errors could make")
+            if merge_derived else None)
         doc["parameters"]["derived"]["splits"] = (
             ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
             + ("" if mode == "identity" else ": tracked positions drift across boundaries")

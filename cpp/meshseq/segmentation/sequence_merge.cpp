@@ -1,0 +1,101 @@
+#include "meshseq/segmentation/sequence_merge.h"
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "meshseq/fit/centred_points.h"
+
+namespace meshseq {
+
+SequenceMerge::SequenceMerge(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
+                             std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error,
+                             double limit)
+    : adj_(adj), labels_(std::move(labels)), centre0_(centroid(X0)), error_(error), limit_(limit) {
+  if (labels_.size() != X0.size()) throw std::invalid_argument("SequenceMerge: one label per frame-0 vertex");
+  if (!(error > 0.0)) throw std::invalid_argument("SequenceMerge: the step error must be > 0");
+  for (std::size_t v = 0; v < labels_.size(); ++v) {
+    const int id = labels_[v];
+    auto it = clusters_.find(id);
+    if (it == clusters_.end()) {
+      const auto k = kind_of.find(id);
+      const auto f = first_of.find(id);
+      it = clusters_.emplace(id, Cluster{k == kind_of.end() ? ClusterKind::rigid : k->second,
+                                         f == first_of.end() ? 0 : f->second, {}, {}, {}}).first;
+    }
+    it->second.frame0.add(X0[v] - centre0_, Eigen::Vector3d::Zero());
+  }
+}
+
+void SequenceMerge::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  if (X.size() != labels_.size() || D.size() != labels_.size())
+    throw std::invalid_argument("SequenceMerge: one position and displacement per frame-0 vertex");
+  const Eigen::Vector3d c = centroid(X);
+  step_centres_.push_back(c);
+  for (auto& [id, cl] : clusters_) cl.steps.emplace_back();
+  for (std::size_t v = 0; v < X.size(); ++v) clusters_.at(labels_[v]).steps.back().add(X[v] - c, X[v] + D[v] - c);
+}
+
+// T_k = W_k o T_(k-1), W_k the step's fitted motion in input coordinates.
+void SequenceMerge::compose(Cluster& c) const {
+  c.composed.assign(c.steps.size(), Affine{});
+  Affine T;
+  for (std::size_t k = 0; k < c.steps.size(); ++k) {
+    const Motion w = fit_motion(c.kind, c.steps[k]).uncentred(step_centres_[k]);
+    T.b = w.L * T.b + w.b;
+    T.L = w.L * T.L;
+    c.composed[k] = T;
+  }
+}
+
+double SequenceMerge::ratio(const Cluster& a, const Cluster& b) const {
+  const FitSums S = a.frame0 + b.frame0;  // x relative to centre0_, y = 0
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.composed.size(); ++k) {
+    // (T_A - T_B)(x) = dL (x - centre0) + dL centre0 + db: its squared norm summed from S.
+    Motion d;
+    d.L = a.composed[k].L - b.composed[k].L;
+    d.b = d.L * centre0_ + a.composed[k].b - b.composed[k].b;
+    const double rms = std::sqrt(d.sse(S) / S.n);
+    worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k + 1))));
+  }
+  return worst;
+}
+
+std::vector<Merge> SequenceMerge::merge() {
+  std::vector<Merge> done;
+  if (step_centres_.empty()) return done;
+  for (auto& [id, c] : clusters_) compose(c);
+  for (;;) {
+    std::set<std::pair<int, int>> pairs;
+    for (std::size_t v = 0; v < labels_.size(); ++v)
+      for (int u : adj_.neighbours(static_cast<int>(v)))
+        if (labels_[u] != labels_[v]) pairs.emplace(std::min(labels_[u], labels_[v]), std::max(labels_[u], labels_[v]));
+    double best = limit_;
+    std::pair<int, int> pick{-1, -1};
+    for (const auto& [a, b] : pairs) {
+      const double r = ratio(clusters_.at(a), clusters_.at(b));
+      if (r < best) {
+        best = r;
+        pick = {a, b};
+      }
+    }
+    if (pick.first < 0) break;
+    auto [keep, gone] = pick;
+    const Cluster& ka = clusters_.at(keep);
+    const Cluster& kb = clusters_.at(gone);
+    if (kb.first < ka.first || (kb.first == ka.first && kb.frame0.n > ka.frame0.n)) std::swap(keep, gone);
+    Cluster& k = clusters_.at(keep);
+    const Cluster& g = clusters_.at(gone);
+    k.frame0 += g.frame0;
+    for (std::size_t s = 0; s < k.steps.size(); ++s) k.steps[s] += g.steps[s];
+    compose(k);
+    clusters_.erase(gone);
+    for (int& l : labels_)
+      if (l == gone) l = keep;
+    done.push_back(Merge{gone, keep, best});
+  }
+  return done;
+}
+
+}  // namespace meshseq

@@ -1,0 +1,75 @@
+// SequenceMerge: after the last step of a registered sequence, adjacent clusters whose motions
+// over the whole sequence differ by no more than the registration error could make are merged.
+//
+// A registration's error is smooth in space, so for one step a region of it looks like a part
+// moving on its own, and the steps cut it off (a static vertex's error is as large as a slowly
+// stretched vertex's motion: docs/matching.md). Errors of different steps are independent,
+// while a part's own motion goes on: composed over the steps, the motions of two sides of a
+// real joint drift apart about linearly, those of the two sides of a cut the error made only as
+// a random walk. So for adjacent clusters A and B, with T_c,k the composition of cluster c's
+// fitted per-step motions (its kind's model) from frame 0 to frame k+1,
+//
+//     ratio(A, B) = max over k of  RMS over the vertices v of A and B of |T_A,k(x_v) - T_B,k(x_v)|
+//                                  / (error x sqrt(2 (k + 1)))
+//
+// where x_v is the frame-0 position and `error` the RMS error of one step's displacement: each
+// of the two fits takes up at most the error of its own vertices, so one step's difference is
+// at most sqrt(2) x error RMS, and k + 1 independent steps add up to sqrt(k + 1) times that.
+// Pairs with ratio below `limit` are merged, lowest first, recomputed after each merge; the
+// cluster born at the earlier step (the larger at a tie) keeps its id and kind.
+//
+// Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
+//               kind_of and first_of (cluster id -> kind, first step), X0 (frame-0
+//               positions), error (input units, > 0), limit.
+// add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
+//               at frame i+1; keeps every cluster's fit sums of the step (no positions).
+// merge()       merges as above; returns the merges made, in order; labels() after them.
+// Memory: per step and cluster one FitSums.
+#pragma once
+#include <map>
+#include <vector>
+
+#include "meshseq/segmentation/adjacency.h"
+#include "meshseq/segmentation/cluster_kind.h"
+
+namespace meshseq {
+
+struct Merge {
+  int cluster;   // the cluster merged away
+  int into;      // the cluster that took its vertices
+  double ratio;  // its ratio, as above (< limit)
+};
+
+class SequenceMerge {
+ public:
+  SequenceMerge(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
+                std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error, double limit);
+  void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+  std::vector<Merge> merge();
+  const std::vector<int>& labels() const { return labels_; }
+
+ private:
+  struct Affine {
+    Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  };
+  struct Cluster {
+    ClusterKind kind;
+    int first;
+    FitSums frame0;                 // x: frame-0 position minus centre0_, y: 0
+    std::vector<FitSums> steps;     // per step, relative to that step's centre
+    std::vector<Affine> composed;   // frame 0 -> frame k+1, input coordinates
+  };
+  void compose(Cluster& c) const;
+  double ratio(const Cluster& a, const Cluster& b) const;
+
+  Adjacency adj_;  // a copy, as SequenceRelaxation keeps
+  std::vector<int> labels_;
+  Eigen::Vector3d centre0_;
+  std::vector<Eigen::Vector3d> step_centres_;
+  std::map<int, Cluster> clusters_;
+  double error_;
+  double limit_;
+};
+
+}  // namespace meshseq
