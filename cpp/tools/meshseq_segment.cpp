@@ -51,7 +51,7 @@ struct Options {
   double min_cluster = 0.03;
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
   std::optional<double> merge_limit;  // default: kMergeLimit with a matching, 0 for a dynamic mesh
-  std::optional<int> splits;         // default: -1 (until none pays) for a dynamic mesh, 0 with a matching
+  std::optional<int> splits;         // default: -1 (until none pays); with a matching over every step's motion
   bool quiet = false;
 };
 
@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
     p.neighbours = o.neighbours;
     p.min_cluster = o.min_cluster;
     p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
-    p.splits = o.splits ? *o.splits : matched ? 0 : -1;
+    p.splits = o.splits ? *o.splits : -1;
     p.merge_limit = o.merge_limit ? *o.merge_limit : matched ? kMergeLimit : 0.0;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.

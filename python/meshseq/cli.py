@@ -59,8 +59,8 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--splits", type=int, default=None,
                    help="most whole-sequence splits after the relaxation: a part, cut from one cluster or from "
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
-                        "it gains more than the cheapest merge would lose (-1: while one pays; default -1 for a "
-                        "dynamic mesh, 0 with a matching)")
+                        "it gains more than the cheapest merge would lose (-1: while one pays, the default; a "
+                        "registered sequence compares every step's motion)")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 

@@ -30,18 +30,26 @@ PartSplit::PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int
   for (int l : labels_) kind_of_.emplace(l, ClusterKind::rigid);
 }
 
-void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
-  if (Xf.size() != frame0_.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
+void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) { add(frame0_, Xf); }
+
+void PartSplit::add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B) {
+  if (A.size() != frame0_.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
+  add(CentredPoints(A), B);
+}
+
+// Every fit from `from` to `to` (both in from's reference): frame 0 -> f, or one step.
+void PartSplit::add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& Xf) {
+  if (Xf.size() != from.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
   if (pass_ == 0) {
     std::map<int, FitSums> S;
-    for (std::size_t v = 0; v < frame0_.points.size(); ++v) S[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
+    for (std::size_t v = 0; v < from.points.size(); ++v) S[labels_[v]].add(from.points[v], from(Xf[v]));
     std::map<int, Motion> M;
     for (const auto& [id, s] : S) {
       M[id] = fit_motion(kind_of_.at(id), s);
       sse_[id] += M[id].sse(s);
     }
-    for (std::size_t v = 0; v < frame0_.points.size(); ++v)
-      residual_[v] += (M[labels_[v]].apply(frame0_.points[v]) - frame0_(Xf[v])).squaredNorm();
+    for (std::size_t v = 0; v < from.points.size(); ++v)
+      residual_[v] += (M[labels_[v]].apply(from.points[v]) - from(Xf[v])).squaredNorm();
     sums_.push_back(std::move(S));
   } else {
     for (auto& c : candidates_) {
@@ -50,13 +58,13 @@ void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
       const int K = c.sides();
       std::vector<FitSums> S(K);
       for (std::size_t k = 0; k < c.members.size(); ++k)
-        S[c.side[k]].add(frame0_.points[c.members[k]], frame0_(Xf[c.members[k]]));
+        S[c.side[k]].add(from.points[c.members[k]], from(Xf[c.members[k]]));
       std::vector<Motion> M(K);
       for (int j = 0; j < K; ++j) M[j] = fit_motion(kind, S[j]);
       for (std::size_t k = 0; k < c.members.size(); ++k) {
         const int v = c.members[k];
-        const Eigen::Vector3d y = frame0_(Xf[v]);
-        for (int j = 0; j < K; ++j) c.r[j][k] += (M[j].apply(frame0_.points[v]) - y).squaredNorm();
+        const Eigen::Vector3d y = from(Xf[v]);
+        for (int j = 0; j < K; ++j) c.r[j][k] += (M[j].apply(from.points[v]) - y).squaredNorm();
       }
       // RMS, over the points x of `over`, of |(Ma - Mb) x|: how far two sides' motions are there.
       auto apart = [&](const Motion& Ma, const Motion& Mb, const FitSums& over) {

@@ -57,6 +57,7 @@ class PartSplit {
            const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
            int max_passes = 10);
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
+  void add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B);
   bool end_pass();
   const std::optional<Split>& split() const { return split_; }
   const std::vector<int>& labels() const { return labels_; }
@@ -74,6 +75,7 @@ class PartSplit {
     bool done = false;
     int sides() const { return clusters.size() == 1 ? 2 : 3; }
   };
+  void add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to);
   void add_candidate(std::vector<int> clusters, std::vector<int> members, std::vector<char> side);
   std::set<std::pair<int, int>> adjacent_moving_pairs() const;
   void start_candidates(const std::set<std::pair<int, int>>& pairs);

@@ -73,7 +73,15 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
                     min_size, p.t_transf);
     bool more = true;
     while (more) {
-      positions([&](const std::vector<Eigen::Vector3d>& X) { search.add_frame(X); });
+      if (registered) {
+        steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+          std::vector<Eigen::Vector3d> Y(X.size());
+          for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+          search.add_pair(X, Y);
+        });
+      } else {
+        positions([&](const std::vector<Eigen::Vector3d>& X) { search.add_frame(X); });
+      }
       tick("parts");
       more = search.end_pass();
     }

@@ -177,10 +177,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  make are merged (SequenceMerge, docs/method.md; 0: none); None: 1 for a registered
                  sequence, 0 for a dynamic mesh.
     splits       most whole-sequence splits after the relaxation: the new part (cut from one
-                 cluster, or from between two) that explains the motions since frame 0 best is
+                 cluster, or from between two) that explains the motions since frame 0 (every
+                 step's motion for a registered sequence) best is
                  made when it gains more than the cheapest merge of two clusters would lose
                  (-1: while one pays; 0: none);
-                 None: -1 for a dynamic mesh, 0 for a registered sequence (whose tracked
+                 None: -1. A registered sequence searches on every step's motion (its tracked
                  positions drift across boundaries over the frames).
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
@@ -248,7 +249,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         merge_limit = 0.0 if mode == "identity" else _core.MERGE_LIMIT
     splits_derived = splits is None
     if splits is None:
-        splits = -1 if mode == "identity" else 0
+        splits = -1
 
     def steps(label):
         return _steps(src, store, label, progress)
@@ -308,7 +309,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             if merge_derived else None)
         doc["parameters"]["derived"]["splits"] = (
             ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
-            + ("" if mode == "identity" else ": tracked positions drift across boundaries")
+            + (": on the motions since frame 0" if mode == "identity" else
+               ": on every step's motion (tracked positions drift)")
             if splits_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
     finally:
