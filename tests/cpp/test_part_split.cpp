@@ -115,3 +115,44 @@ TEST_CASE("A part between two clusters, half in each, is cut from both", "[split
     CHECK(s.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
   }
 }
+
+TEST_CASE("On the steps of a registered sequence the piece between is found from each step's motion", "[split]") {
+  // The strip of the test above, given as steps (X, X + D) instead of frames since frame 0; the
+  // positions of step f are slid along x by 0.3 f on the middle row y = 1 besides, both ends of
+  // the step alike (the tracked positions of a registered sequence drift along the surface,
+  // not rigidly; each step's motion does not).
+  const TriangleMesh m = test::grid(14, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 7 ? 0 : m.V[v].x() < 12 ? 1 : 2;
+  auto at = [&](int f) {
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() >= 5 && x.x() <= 9) x.y() += 0.05 * f;
+      x.z() += 0.1 * f;
+    }
+    return X;
+  };
+  PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+              m.V, 3, 3, 0.03);
+  bool more = true;
+  for (int pass = 0; more && pass < 20; ++pass) {
+    for (int f = 0; f < 4; ++f) {
+      std::vector<Eigen::Vector3d> A = at(f), B = at(f + 1);
+      for (std::size_t v = 0; v < A.size(); ++v)
+        if (m.V[v].y() == 1.0) {
+          A[v].x() += 0.3 * f;
+          B[v].x() += 0.3 * f;
+        }
+      s.add_pair(A, B);
+    }
+    more = s.end_pass();
+  }
+  REQUIRE(s.split());
+  const Split& w = *s.split();
+  CHECK(w.piece == 3);
+  CHECK(w.first_frame == 0);  // every step slides the middle by 0.05 > 0.03
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(s.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
+  }
+}
