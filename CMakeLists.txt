@@ -34,6 +34,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/cluster_merging.cpp
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
+  cpp/meshseq/segmentation/sequence_kinds.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
   cpp/meshseq/segmentation/sequence_relaxation.cpp
   cpp/meshseq/segmentation/part_split.cpp

@@ -101,3 +101,18 @@ def test_sequence_relaxation_moves_noisy_boundaries_to_the_truth():
     sizes = {c["id"]: c["size"] for c in relaxed.clusters if c["final"]}
     ids, counts = np.unique(relaxed.labels[0], return_counts=True)
     assert sizes == dict(zip(ids.tolist(), counts.tolist()))
+
+
+def test_slow_stretch_under_noise_is_found_over_the_sequence():
+    """A stretch of 8 % a frame under noise of 0.1 % of the diagonal: over one step the part looks
+    static near its joint and moves with its neighbour at the far end, so the steps leave it
+    rigid; over the sequence the stretch explains it (SequenceKinds)."""
+    seq = synthetic.articulated_tube(frames=12, parts=5, vertices=4000, noise=0.001, seed=0)
+    result = meshseq.segment(seq.frames)
+    c = majority_cluster(result, seq, 1)
+    assert c["kind"] == "stretched"
+    assert [k["cluster"] for k in result.document["kinds_over_sequence"]] == [c["id"]]
+    steps_only = meshseq.segment(seq.frames, relax_rounds=0, splits=0)
+    assert majority_cluster(steps_only, seq, 1)["kind"] == "rigid"
+    for part in (2, 3, 4):
+        assert majority_cluster(result, seq, part)["kind"] == "rigid"

@@ -132,6 +132,14 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     first = false;
   }
   o << (first ? "]" : "\n  ]");
+  o << ",\n  \"kinds_over_sequence\": [";
+  first = true;
+  for (const auto& k : seg.kind_changes()) {
+    o << (first ? "\n" : ",\n") << "    {\"cluster\": " << k.cluster << ", \"kind\": " << json_string(to_string(k.to))
+      << ", \"ratio\": " << num(k.ratio) << "}";
+    first = false;
+  }
+  o << (first ? "]" : "\n  ]");
   o << ",\n  \"merges\": [";
   first = true;
   for (const auto& m : seg.merges()) {

@@ -352,6 +352,23 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
   adopt_labels(labels);
 }
 
+void Segmenter::apply_kinds(const std::vector<KindChange>& k) {
+  for (const auto& c : k) {
+    if (c.cluster < 0 || c.cluster >= static_cast<int>(records_.size()))
+      throw std::invalid_argument("apply_kinds: no such cluster");
+    ClusterRecord& r = records_[c.cluster];
+    const ClusterKind from = r.kind;
+    r.kind = c.to;
+    for (auto& l : live_)
+      if (l.id == c.cluster) l.kind = c.to;
+    for (auto& m : r.motions)
+      if (m.kind == from) m.kind = c.to;
+    for (auto& e : events_)
+      if (e.cluster == c.cluster && e.type == Event::Type::created && e.kind == from) e.kind = c.to;
+    kind_changes_.push_back(c);
+  }
+}
+
 void Segmenter::apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m) {
   merges_.insert(merges_.end(), m.begin(), m.end());
   adopt_labels(labels);

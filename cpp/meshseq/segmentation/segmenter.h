@@ -29,6 +29,7 @@
 #include "meshseq/segmentation/cluster_merging.h"
 #include "meshseq/segmentation/params.h"
 #include "meshseq/segmentation/part_split.h"
+#include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 
 namespace meshseq {
@@ -74,6 +75,9 @@ class Segmenter {
   // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
   // the steps did not see it) and a creation event. Then refit the motions.
   void apply_split(const std::vector<int>& labels, const Split& s);
+  // Take kinds decided over the sequence (SequenceKinds): the cluster's record, its creation
+  // event and its recorded rigid steps take the new kind.
+  void apply_kinds(const std::vector<KindChange>& k);
   // Take whole-sequence merges (SequenceMerge) with the labels they left.
   void apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m);
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
@@ -87,6 +91,7 @@ class Segmenter {
   const std::vector<Event>& events() const { return events_; }
   const std::vector<Split>& splits() const { return splits_; }
   const std::vector<Merge>& merges() const { return merges_; }
+  const std::vector<KindChange>& kind_changes() const { return kind_changes_; }
   double reconstruction_rmse() const;
   const Params& params() const { return p_; }
   const Mesh& mesh() const { return mesh_; }
@@ -123,6 +128,7 @@ class Segmenter {
   std::vector<Event> events_;
   std::vector<Split> splits_;
   std::vector<Merge> merges_;
+  std::vector<KindChange> kind_changes_;
   int step_ = 0;
   int refit_ = -1;  // the next step refit_step expects; -1 outside a refit
   std::map<int, std::map<int, ClusterKind>> old_kinds_;  // per final cluster, step -> kind, while refitting

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
 
@@ -51,6 +52,12 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
     if (moved > 0) seg.adopt_labels(r.labels());
   };
+  {
+    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf);
+    positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
+    tick("kinds");
+    seg.apply_kinds(k.changes());
+  }
   relax();
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
     SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
