@@ -63,8 +63,8 @@ def test_json_document(demo_out):
     assert set(doc["final_clusters"]) <= {c["id"] for c in doc["clusters"]}
     # The demo's parts are rigid: no whole-sequence split pays, and the document says so.
     assert p["splits"] == -1 and p["derived"]["splits"] and doc["splits"] == []
-    # A dynamic mesh is not merged over the sequence (its noise is independent per vertex).
-    assert p["merge_limit"] == 0 and p["derived"]["merge_limit"] and doc["merges"] == []
+    # The demo's parts move apart: nothing merges over the sequence.
+    assert p["merge_limit"] == 1 and p["derived"]["merge_limit"] and doc["merges"] == []
     final = [c for c in doc["clusters"] if c["final"]]
     for c in final:
         # Motions refitted to the final clusters: one a step from the cluster's first moving step on.

@@ -112,7 +112,7 @@ def test_slow_stretch_under_noise_is_found_over_the_sequence():
     c = majority_cluster(result, seq, 1)
     assert c["kind"] == "stretched"
     assert [k["cluster"] for k in result.document["kinds_over_sequence"]] == [c["id"]]
-    steps_only = meshseq.segment(seq.frames, relax_rounds=0, splits=0)
+    steps_only = meshseq.segment(seq.frames, relax_rounds=0, merge_limit=0, splits=0)
     assert majority_cluster(steps_only, seq, 1)["kind"] == "rigid"
     for part in (2, 3, 4):
         assert majority_cluster(result, seq, part)["kind"] == "rigid"

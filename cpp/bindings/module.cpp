@@ -137,6 +137,8 @@ PYBIND11_MODULE(_core, mod) {
         r.thresholds.t_static = get("t_static");
         r.thresholds.t_transf = get("t_transf");
         r.thresholds.noise = get("noise");
+        r.thresholds.noise_factor = get("noise_factor");
+        r.thresholds.vertex_steps = get("vertex_steps");
         r.thresholds.ring_p90 = get("ring_p90");
         r.thresholds.diag = diag;
         r.thresholds.samples = static_cast<std::size_t>(get("samples"));
@@ -289,6 +291,8 @@ PYBIND11_MODULE(_core, mod) {
         d["t_static"] = r.t_static;
         d["t_transf"] = r.t_transf;
         d["noise"] = r.noise;
+        d["noise_factor"] = r.noise_factor;
+        d["vertex_steps"] = r.vertex_steps;
         d["ring_p90"] = r.ring_p90;
         d["diag"] = r.diag;
         d["samples"] = r.samples;

@@ -50,7 +50,7 @@ struct Options {
   int neighbours = 3;
   double min_cluster = 0.03;
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
-  std::optional<double> merge_limit;  // default: kMergeLimit with a matching, 0 for a dynamic mesh
+  std::optional<double> merge_limit;  // default: kMergeLimit
   std::optional<int> splits;         // default: -1 (until none pays); with a matching over every step's motion
   bool quiet = false;
 };
@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
     p.min_cluster = o.min_cluster;
     p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
     p.splits = o.splits ? *o.splits : -1;
-    p.merge_limit = o.merge_limit ? *o.merge_limit : matched ? kMergeLimit : 0.0;
+    p.merge_limit = o.merge_limit ? *o.merge_limit : kMergeLimit;
     // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
     // matching's tracking otherwise.
     auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {

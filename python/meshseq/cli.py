@@ -54,8 +54,7 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "relaxes on every step's motion; 0 keeps the per-step boundaries)")
     p.add_argument("--merge-limit", type=float, default=None,
                    help="adjacent clusters whose motions over the sequence never differ by more than this many "
-                        "times what the steps' registration errors could make are merged (default 1 for a "
-                        "registered sequence, 0 for a dynamic mesh; 0: none)")
+                        "times what the steps' errors could make are merged (default 1; 0: none)")
     p.add_argument("--splits", type=int, default=None,
                    help="most whole-sequence splits after the relaxation: a part, cut from one cluster or from "
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "

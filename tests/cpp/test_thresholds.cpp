@@ -1,6 +1,7 @@
 // Data-derived thresholds on a grid whose displacements are known noise.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 
 #include "meshes.h"
@@ -23,16 +24,26 @@ TEST_CASE("Per-vertex noise sets t_static, a smooth error it cannot see does not
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 0.01);
   ThresholdEstimator noisy(m);
+  std::vector<double> lengths;
   for (int step = 0; step < 5; ++step) {
     std::vector<Eigen::Vector3d> D(m.V.size());
-    for (auto& d : D) d = Eigen::Vector3d(g(rng), g(rng), g(rng));
+    for (auto& d : D) {
+      d = Eigen::Vector3d(g(rng), g(rng), g(rng));
+      lengths.push_back(d.norm());
+    }
     noisy.add_step(m.V, D);
   }
   const Thresholds a = noisy.estimate();
   CHECK(a.temporal == 0.0);
-  CHECK(a.t_static == Approx(4.0 * a.noise));
+  CHECK(a.vertex_steps == Approx(5.0 * static_cast<double>(m.V.size())));
+  CHECK(a.t_static == Approx(a.noise_factor * a.noise));
   CHECK(a.noise > 0.01);  // |D_v - mean of ~6 neighbours| of sigma 0.01 per coordinate
   CHECK(a.noise < 0.03);
+  // t_static is what a still vertex passes about once in all the vertex-steps (4805 here), and
+  // not much more: at 80 % of it several do.
+  auto above = [&](double x) { return std::count_if(lengths.begin(), lengths.end(), [&](double l) { return l > x; }); };
+  CHECK(above(a.t_static) <= 5);
+  CHECK(above(0.8 * a.t_static) >= 2);
 
   ThresholdEstimator smooth(m);  // a dynamic mesh: the offsets are the motion
   for (int step = 0; step < 5; ++step) smooth.add_step(m.V, shifted(m.V.size(), rng, 0.01));
@@ -63,4 +74,11 @@ TEST_CASE("A registered sequence's error, independent between pairs, sets t_stat
   CHECK(passed > 0.90);
   CHECK(passed < 0.99);
   CHECK(t.t_transf >= t.t_static);
+}
+
+TEST_CASE("The noise factor is the Maxwell level passed once in N vertex-steps", "[thresholds]") {
+  // x_N for N = 10^6 is 5.5376 (P(|e| > 5.5376 sigma) = 1e-6 for a 3-D Gaussian: scipy.stats.chi(3)); with 6 neighbours
+  // noise = 1.5382 sqrt(7/6) sigma_D.
+  CHECK(ThresholdEstimator::noise_factor(1e6, 1.0 / 6.0) == Approx(5.5376 / (1.5382 * std::sqrt(7.0 / 6.0))).epsilon(1e-3));
+  CHECK(ThresholdEstimator::noise_factor(1e4, 1.0 / 6.0) < ThresholdEstimator::noise_factor(1e6, 1.0 / 6.0));
 }

@@ -67,10 +67,12 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"derived\": {\n";
   o << "      \"t_static\": "
     << (r.t_static_derived
-            ? json_string(std::string(t.registered ? "max(4 x noise, 1.285 x temporal, 1e-5 x diagonal)"
-                                                   : "max(4 x noise, 1e-5 x diagonal)") +
+            ? json_string(std::string(t.registered ? "max(c x noise, 1.285 x temporal, 1e-5 x diagonal)"
+                                                   : "max(c x noise, 1e-5 x diagonal)") +
                           "; noise = median |D_v - mean D of v's neighbours| = " + num(t.noise / d) +
-                          " x diagonal over " + std::to_string(t.samples) + " samples" +
+                          " x diagonal over " + std::to_string(t.samples) + " samples; c = " + num(t.noise_factor) +
+                          ": the level a still vertex passes once in " + num(t.vertex_steps) +
+                          " vertex-steps under Gaussian noise" +
                           (t.registered ? "; temporal = median |D_i - D_(i-1)| of a tracked vertex = " +
                                               num(t.temporal / d) + " x diagonal over " +
                                               std::to_string(t.temporal_samples) + " samples"

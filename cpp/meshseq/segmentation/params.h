@@ -29,9 +29,8 @@
 
 namespace meshseq {
 
-// The default merge_limit of a registered sequence: merge where the motions never differ by
-// more than the steps' errors could make (SequenceMerge's bound); 0 for a dynamic mesh, whose
-// vertices' noise is independent, so that no region of it looks like a part moving.
+// The default merge_limit: merge where the motions never differ by more than the steps' errors
+// could make (SequenceMerge's bound).
 inline constexpr double kMergeLimit = 1.0;
 
 struct Params {
@@ -41,12 +40,15 @@ struct Params {
   int neighbours = 3;
   double min_cluster = 0.03;
   int relax_rounds = 2;
-  double merge_limit = 0.0;
+  double merge_limit = kMergeLimit;
   int splits = -1;
 
-  // The RMS error of one step's displacement implied by t_static: t_static is the 95th
-  // percentile of |e| (ThresholdEstimator), and for a Gaussian e that is 2.795 sigma per axis
-  // against an RMS of sqrt(3) sigma.
+  // The RMS error of one step's displacement implied by t_static: for a registered sequence
+  // t_static is the 95th percentile of |e| (ThresholdEstimator), and for a Gaussian e that is
+  // 2.795 sigma per axis against an RMS of sqrt(3) sigma. (For a dynamic mesh t_static lies
+  // further out, where one still vertex-step in N passes it, so this is larger than its
+  // vertices' error and the merge bound more generous; but that noise averages out over a
+  // cluster's fit, so only motions alike within a fraction of t_static merge.)
   double step_error() const { return t_static * std::sqrt(3.0) / 2.795; }
 
   std::size_t min_cluster_vertices(std::size_t n) const {

@@ -1,6 +1,7 @@
 #include "meshseq/segmentation/thresholds.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "meshseq/fit/horn.h"
 #include "meshseq/fit/residuals.h"
@@ -18,7 +19,8 @@ double quantile(std::vector<double> v, double q) {
 
 ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, bool registered, std::size_t sample,
                                        std::size_t reservoir)
-    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), registered_(registered), cap_(reservoir) {
+    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), registered_(registered),
+      vertices_(frame0.V.size()), cap_(reservoir) {
   const std::size_t n = frame0.V.size();
   const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, sample));
   std::vector<int> mark(n, -1);
@@ -32,10 +34,27 @@ ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, bool register
         if (mark[w] != static_cast<int>(v)) { mark[w] = static_cast<int>(v); ring.push_back(w); }
     }
     rings_.push_back(std::move(ring));
+    const auto k = adj_.neighbours(static_cast<int>(v)).size();
+    inv_valence_ += k ? 1.0 / static_cast<double>(k) : 1.0;
   }
+  if (!sample_.empty()) inv_valence_ /= static_cast<double>(sample_.size());
+}
+
+// Maxwell tail P(|e| > x sigma) = erfc(x / sqrt 2) + sqrt(2 / pi) x exp(-x^2 / 2); x_N solves
+// P = 1 / N by bisection (it falls monotonically in x).
+double ThresholdEstimator::noise_factor(double vertex_steps, double inv_valence) {
+  const double target = 1.0 / std::max(vertex_steps, 2.0);
+  auto tail = [](double x) { return std::erfc(x / std::sqrt(2.0)) + std::sqrt(2.0 / M_PI) * x * std::exp(-0.5 * x * x); };
+  double lo = 0.0, hi = 40.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (tail(mid) > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) / (1.5382 * std::sqrt(1.0 + inv_valence));
 }
 
 void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  ++steps_;
   for (std::size_t k = 0; k < sample_.size(); ++k) {
     const int v = sample_[k];
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -86,7 +105,9 @@ Thresholds ThresholdEstimator::estimate() const {
     if (s.temporal >= 0.0) temporal.push_back(s.temporal);
   t.temporal_samples = temporal.size();
   t.temporal = quantile(temporal, 0.5);
-  t.t_static = std::max({4.0 * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
+  t.vertex_steps = static_cast<double>(vertices_) * static_cast<double>(std::max<std::size_t>(steps_, 1));
+  t.noise_factor = noise_factor(t.vertex_steps, inv_valence_);
+  t.t_static = std::max({t.noise_factor * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
   std::vector<double> ring;
   for (const auto& s : pool_)
     if (s.motion >= t.t_static) ring.push_back(s.ring_max);

@@ -8,9 +8,12 @@
 //   noise    median over samples and steps of |D_v - mean of D over v's neighbours|:
 //            a smooth motion (rigid, skinned, stretched) leaves it near 0, measurement
 //            noise does not.
-//   t_static = max(4 noise, 1e-5 diag): a static vertex moves no more than the noise
-//            (4 noise is about 9.4 sigma for Gaussian noise of sigma per coordinate: the
-//            largest of a million still vertices stays below it).
+//   t_static = max(c noise, 1e-5 diag): a static vertex moves no more than the noise.
+//            c is the level, in units of noise, that one still vertex's displacement passes
+//            once in N = vertices x steps for Gaussian noise: its length is Maxwell
+//            distributed with sigma_D per coordinate, noise is its median (1.538 sigma_D)
+//            times sqrt(1 + 1/k) (k: v's neighbours), so c = x_N / (1.538 sqrt(1 + mean 1/k))
+//            with P(|e| > x_N sigma_D) = 1 / N (noise_factor; about 3 for 10^4 to 10^6).
 //   ring_p90 90th percentile, over the samples that move (|D| >= t_static), of the largest
 //            residual of the best rigid fit of the sample's 2-ring: the non-rigidity of
 //            all but the 10 % least rigid neighbourhoods (smooth skinning deformation
@@ -24,7 +27,7 @@
 //   temporal median over samples and consecutive steps of |D_i - D_(i-1)| of a tracked
 //            vertex: about sqrt 2 x the typical error, plus how much the motion changes
 //            from one step to the next;
-//   t_static = max(4 noise, 1.285 temporal, 1e-5 diag): 1.285 temporal is the 95th
+//   t_static = max(c noise, 1.285 temporal, 1e-5 diag): 1.285 temporal is the 95th
 //            percentile of the error's length when it is Gaussian (the median of the
 //            difference of two such errors is 1.285 times smaller), so that 95 % of the
 //            vertices that do not move pass the static test.
@@ -45,6 +48,8 @@ struct Thresholds {
   double t_static = 0.0;
   double t_transf = 0.0;
   double noise = 0.0;
+  double noise_factor = 0.0;  // c above
+  double vertex_steps = 0.0;  // N above
   double ring_p90 = 0.0;
   double temporal = 0.0;  // registered sequences only (0 otherwise)
   double diag = 0.0;
@@ -60,6 +65,8 @@ class ThresholdEstimator {
                               std::size_t reservoir = 200000);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   Thresholds estimate() const;
+  // c for N vertex-steps and a mean 1/k (see noise_factor above).
+  static double noise_factor(double vertex_steps, double inv_valence);
 
  private:
   struct Sample {
@@ -73,6 +80,9 @@ class ThresholdEstimator {
   std::vector<int> sample_;
   std::vector<std::vector<int>> rings_;
   bool registered_;
+  std::size_t vertices_;
+  std::size_t steps_ = 0;
+  double inv_valence_ = 0.0;  // mean over the sample of 1 / (number of neighbours)
   std::vector<Eigen::Vector3d> previous_;  // per sample: D at the step before (registered)
   std::vector<Sample> pool_;
   std::size_t cap_;

@@ -173,9 +173,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  dynamic mesh relaxes on the motions since frame 0, a registered sequence on
                  every step's motion, as its tracked positions drift (docs/method.md).
     merge_limit  after the relaxation, adjacent clusters whose motions composed over the sequence
-                 never differ by more than merge_limit x what the steps' registration errors could
-                 make are merged (SequenceMerge, docs/method.md; 0: none); None: 1 for a registered
-                 sequence, 0 for a dynamic mesh.
+                 never differ by more than merge_limit x what the steps' errors could
+                 make are merged (SequenceMerge, docs/method.md; 0: none); None: 1.
     splits       most whole-sequence splits after the relaxation: the new part (cut from one
                  cluster, or from between two) that explains the motions since frame 0 (every
                  step's motion for a registered sequence) best is
@@ -246,7 +245,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         relax_rounds = 2
     merge_derived = merge_limit is None
     if merge_limit is None:
-        merge_limit = 0.0 if mode == "identity" else _core.MERGE_LIMIT
+        merge_limit = _core.MERGE_LIMIT
     splits_derived = splits is None
     if splits is None:
         splits = -1
@@ -303,9 +302,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                                               ": on every step's motion (tracked positions drift)")
             if relax_derived else None)
         doc["parameters"]["derived"]["merge_limit"] = (
-            f"{merge_limit:g} for a {kind}" + (": its noise is independent per vertex" if mode == "identity" else
-                                               ": merge where the motions differ by no more than the steps' "
-                                               "errors could make")
+            f"{merge_limit:g}: merge where the motions differ by no more than the steps' errors could make"
             if merge_derived else None)
         doc["parameters"]["derived"]["splits"] = (
             ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
