@@ -15,6 +15,14 @@ std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
   for (const auto& r : seg.clusters()) k[r.id] = r.kind;
   return k;
 }
+// Every step as its pair of positions of the frame-0 vertices: (X, X + D).
+void for_pairs(const StepsPass& steps, const StepUse& use) {
+  steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+    std::vector<Eigen::Vector3d> Y(X.size());
+    for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+    use(X, Y);
+  });
+}
 std::map<int, int> first_frames_of(const Segmenter& seg) {
   std::map<int, int> f;
   for (const auto& r : seg.clusters()) f[r.id] = r.first_frame;
@@ -37,9 +45,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     std::size_t moved = 0;
     for (int round = 0; round < p.relax_rounds; ++round) {
       if (registered) {
-        steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
-          std::vector<Eigen::Vector3d> Y(X.size());
-          for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+        for_pairs(steps, [&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& Y) {
           r.add_pair(X, Y);
         });
       } else {
@@ -81,9 +87,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     bool more = true;
     while (more) {
       if (registered) {
-        steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
-          std::vector<Eigen::Vector3d> Y(X.size());
-          for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+        for_pairs(steps, [&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& Y) {
           search.add_pair(X, Y);
         });
       } else {
