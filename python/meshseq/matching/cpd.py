@@ -55,22 +55,27 @@ def _estep_dense(X, T, sigma2, w, a, pi):
     """Full E-step on (small) subsamples, in float32 and in place: P is M x N here.
 
     a (N,): weight of every point of X, pi (M,): mixture weight of every point of T (both
-    mean 1); the uniform CPD has both 1.
+    mean 1); the uniform CPD has both 1. The exponent -|t - x|^2 / (2 sigma2) comes out of one
+    product, [t, |t|^2, 1] . [x / sigma2, -1 / (2 sigma2), -|x|^2 / (2 sigma2)], clamped at 0
+    (rounding can put it a hair above when sigma2 is tiny), so that P takes four passes before
+    its sums: the product, the clamp, the exponential, the mixture weights.
     """
     M, N = len(T), len(X)
-    X32, T32 = X.astype(np.float32), T.astype(np.float32)
-    P = T32 @ X32.T
-    P *= 2.0
-    P -= (T32 * T32).sum(1)[:, None]
-    P -= (X32 * X32).sum(1)[None, :]
+    k = 1.0 / (2.0 * sigma2)
+    A = np.empty((M, 5), dtype=np.float32)
+    A[:, :3], A[:, 3], A[:, 4] = T, (T * T).sum(1), 1.0
+    B = np.empty((N, 5), dtype=np.float32)
+    B[:, :3], B[:, 3], B[:, 4] = 2.0 * k * X, -k, -k * (X * X).sum(1)
+    P = A @ B.T
     np.minimum(P, 0.0, out=P)
-    P *= np.float32(1.0 / (2.0 * sigma2))
     np.exp(P, out=P)
     P *= pi.astype(np.float32)[:, None]
     c = (2.0 * np.pi * sigma2) ** 1.5 * w / (1.0 - w) * M / N
-    den = P.sum(0, dtype=np.float64) + c
-    P *= (a / den).astype(np.float32)[None, :]
-    return P.sum(1, dtype=np.float64), P.sum(0, dtype=np.float64), (P @ X32).astype(np.float64), -(a * np.log(den)).sum()
+    col = P.sum(0, dtype=np.float64)
+    den = col + c
+    scale = a / den
+    P *= scale.astype(np.float32)[None, :]
+    return P.sum(1, dtype=np.float64), col * scale, (P @ X.astype(np.float32)).astype(np.float64), -(a * np.log(den)).sum()
 
 
 def _estep_knn(tree, X, T, sigma2, w, K, a, pi):
