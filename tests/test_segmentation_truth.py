@@ -116,3 +116,17 @@ def test_slow_stretch_under_noise_is_found_over_the_sequence():
     assert majority_cluster(steps_only, seq, 1)["kind"] == "rigid"
     for part in (2, 3, 4):
         assert majority_cluster(result, seq, part)["kind"] == "rigid"
+
+
+def test_late_joint_under_noise_is_cut_by_the_noise_test():
+    """The last joint of a noisy 5-part tube bends for the last three steps only: the steps miss
+    it, and the cut gains less than the weakest boundary weighs, but it leaves both sides rigid
+    up to the noise (PartSplit's noise test, with the noise the thresholds measured)."""
+    seq = synthetic.articulated_tube(frames=12, parts=5, vertices=4000, noise=0.001, seed=1)
+    result = meshseq.segment(seq.frames)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    assert any(s["within_noise"] for s in result.document["splits"])
+    # The same with the thresholds given by hand: the noise is still measured.
+    given = meshseq.segment(seq.frames, t_static=result.parameters["t_static"],
+                            t_transf=result.parameters["t_transf"], absolute=True)
+    assert given.final_clusters == result.final_clusters

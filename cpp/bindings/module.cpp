@@ -292,6 +292,7 @@ PYBIND11_MODULE(_core, mod) {
         d["t_transf"] = r.t_transf;
         d["noise"] = r.noise;
         d["noise_factor"] = r.noise_factor;
+        d["sigma"] = r.sigma;
         d["vertex_steps"] = r.vertex_steps;
         d["ring_p90"] = r.ring_p90;
         d["diag"] = r.diag;
@@ -306,7 +307,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def(
       "finish_over_sequence",
       [](Segmenter& seg, const F64& X0, const py::function& positions, const py::function& steps,
-         const py::object& progress, bool registered) {
+         const py::object& progress, bool registered, double point_noise) {
         const PositionsPass pos = [&](const PointsUse& use) {
           for (const auto& X : positions()) use(to_points(X.cast<F64>(), "X"));
         };
@@ -318,16 +319,17 @@ PYBIND11_MODULE(_core, mod) {
         };
         PassProgress pr;
         if (!progress.is_none()) pr = [&](const std::string& stage, int pass) { progress(stage, pass); };
-        return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr, registered).size();
+        return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr, registered, point_noise).size();
       },
       py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
-      py::arg("registered") = false,
+      py::arg("registered") = false, py::arg("point_noise") = 0.0,
       "After the last step: boundary relaxation, whole-sequence merges (a registered sequence) and\n"
       "splits of parts, then\n"
       "motions refitted (meshseq/segmentation/whole_sequence.h). positions() iterates the (n,3)\n"
       "positions of the frame-0 vertices at frames 1..N-1; steps() the (X, D) of every step, as\n"
       "add_step took them; progress(stage, pass) is called after each pass; registered: the steps\n"
-      "come from a matching (the relaxation then works on the steps). Returns the splits made.");
+      "come from a matching (the relaxation then works on the steps); point_noise: sigma of the\n"
+      "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown). Returns the splits made.");
 
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),

@@ -244,7 +244,9 @@ int main(int argc, char** argv) {
         prev = std::move(cur);
       }
     };
-    if (!o.t_static || !o.t_transf) {
+    // Measured also when both thresholds are given, for a dynamic mesh: the split search uses
+    // the positions' noise (PartSplit's noise test).
+    if (!o.t_static || !o.t_transf || !matched) {
       ThresholdEstimator est(f0, matched);
       for_steps(
           [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
@@ -292,7 +294,7 @@ int main(int argc, char** argv) {
       };
       finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
         if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
-      }, matched);
+      }, matched, report.thresholds.sigma);
       if (!po.quiet) std::fprintf(stderr, "\n");
     }
     const std::vector<int> labels = seg.labels();

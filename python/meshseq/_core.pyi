@@ -44,7 +44,8 @@ class Params:
 
 def finish_over_sequence(segmenter: "Segmenter", X0: F64, positions: Callable[[], Iterable[F64]],
                          steps: Callable[[], Iterable[tuple[F64, F64]]],
-                         progress: Optional[Callable[[str, int], None]] = None, registered: bool = False) -> int: ...
+                         progress: Optional[Callable[[str, int], None]] = None, registered: bool = False,
+                         point_noise: float = 0.0) -> int: ...
 
 class ThresholdEstimator:
     def __init__(self, vertices: F64, triangles: I32, registered: bool = False) -> None: ...

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <random>
 
 #include "meshes.h"
 #include "meshseq/segmentation/part_split.h"
@@ -154,5 +155,56 @@ TEST_CASE("On the steps of a registered sequence the piece between is found from
   for (std::size_t v = 0; v < m.V.size(); ++v) {
     const double x = m.V[v].x();
     CHECK(s.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
+  }
+}
+
+TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is made whatever the yardstick", "[split]") {
+  // Two clusters: x <= 5 translating along z, and x > 5, whose end x >= 8 also turns about the
+  // line x = 7.5 (0.05 f rad); positions of frames 1..6 carry Gaussian noise of sigma 0.002.
+  // Merging the two clusters is the only merge, and it costs more than cutting the turning end
+  // gains, so the yardstick refuses; the cut leaves both sides rigid up to the noise.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 5 ? 0 : 1;
+  const double sigma = 0.002;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, sigma);
+  std::vector<std::vector<Eigen::Vector3d>> frames;
+  for (int f = 1; f <= 6; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() >= 8.0) {
+        const Eigen::Vector3d c(7.5, x.y(), 0);
+        x = R * (x - c) + c;
+      }
+      x.z() += 0.1 * f;
+      x += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    }
+    frames.push_back(X);
+  }
+  auto run = [&](double noise_per_pair) {
+    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 3,
+                0.05, 10, noise_per_pair);
+    bool more = true;
+    for (int pass = 0; more && pass < 20; ++pass) {
+      for (const auto& X : frames) s.add_frame(X);
+      more = s.end_pass();
+    }
+    return s;
+  };
+  CHECK_FALSE(run(0.0).split());  // the yardstick alone refuses
+  const PartSplit s = run(3.0 * sigma * sigma);  // frame 0 exact: 3 sigma^2 a point pair
+  REQUIRE(s.split());
+  CHECK(s.split()->within_noise);
+  CHECK(s.split()->parent == 1);
+  // The cut is at the joint: the turning end on one side, 5 < x < 8 on the other (which side
+  // takes the new id is the seed's business).
+  const int far = s.labels()[m.V.size() - 1];  // x = 12
+  const int near = s.labels()[6 * 3];          // x = 6
+  CHECK(far != near);
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(s.labels()[v] == (x <= 5 ? 0 : x >= 8 ? far : near));
   }
 }

@@ -129,7 +129,8 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   first = true;
   for (const auto& w : seg.splits()) {
     o << (first ? "\n" : ",\n") << "    {\"parent\": " << w.parent << ", \"piece\": " << w.piece << ", \"between\": "
-      << (w.between < 0 ? std::string("null") : std::to_string(w.between)) << ", \"first_frame\": " << w.first_frame << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": ["
+      << (w.between < 0 ? std::string("null") : std::to_string(w.between))
+      << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << w.first_frame << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": ["
       << w.weakest[0] << ", " << w.weakest[1] << "], \"loss\": " << num(w.loss / (d * d)) << "}";
     first = false;
   }

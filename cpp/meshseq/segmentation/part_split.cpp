@@ -23,9 +23,10 @@ FitSums x_only(const FitSums& S) {
 
 PartSplit::PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
                    const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
-                   int max_passes)
+                   int max_passes, double noise_per_pair)
     : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), next_id_(next_id),
-      min_size_(std::max<std::size_t>(min_size, 3)), t_transf_(t_transf), max_passes_(max_passes) {
+      min_size_(std::max<std::size_t>(min_size, 3)), t_transf_(t_transf), max_passes_(max_passes),
+      noise_per_pair_(noise_per_pair) {
   residual_.assign(frame0_.points.size(), 0.0);
   for (int l : labels_) kind_of_.emplace(l, ClusterKind::rigid);
 }
@@ -126,7 +127,7 @@ void PartSplit::start_candidates(const std::set<std::pair<int, int>>& pairs) {
       }
     }
     add_candidate({id}, m, std::move(side));
-    if (upper_bound(candidates_.back()) <= loss_) candidates_.pop_back();  // could never pay
+    if (could_never_pay(candidates_.back())) candidates_.pop_back();
   }
   for (const auto& [a, b] : pairs) {
     const auto& ma = members.at(a);
@@ -157,7 +158,7 @@ void PartSplit::start_candidates(const std::set<std::pair<int, int>>& pairs) {
       ring.swap(next);
     }
     add_candidate({a, b}, std::move(all), std::move(side));
-    if (upper_bound(candidates_.back()) <= loss_) candidates_.pop_back();
+    if (could_never_pay(candidates_.back())) candidates_.pop_back();
   }
 }
 
@@ -193,6 +194,7 @@ bool PartSplit::reassign(Candidate& c) {
 }
 
 bool PartSplit::end_pass() {
+  if (pass_ == 0) frames_ = frame_;
   frame_ = 0;
   if (pass_++ == 0) {
     const auto pairs = adjacent_moving_pairs();
@@ -232,9 +234,13 @@ bool PartSplit::end_pass() {
     c.diff.clear();
     more = true;
   }
-  // A candidate that could not gain more than another has gained already stops here.
+  // A candidate that could not gain more than another has gained already stops here (counting
+  // gains that pay the yardstick: until one does, a candidate may still pay by the noise).
   double reached = -std::numeric_limits<double>::infinity();
-  for (const auto& c : candidates_) reached = std::max(reached, gain_of(c));
+  for (const auto& c : candidates_) {
+    const double g = gain_of(c);
+    if (g > loss_) reached = std::max(reached, g);
+  }
   more = false;
   for (auto& c : candidates_) {
     if (c.done) continue;
@@ -268,6 +274,23 @@ double PartSplit::upper_bound(const Candidate& c) const {
   double g = 0.0;
   for (int id : c.clusters) g += sse_.at(id);
   return g;
+}
+
+// Whether a candidate could pay neither by the yardstick (all its clusters' error is below it)
+// nor by the noise (its clusters are rigid up to the noise already).
+bool PartSplit::could_never_pay(const Candidate& c) const {
+  if (upper_bound(c) > loss_) return false;
+  return !(noise_per_pair_ > 0.0) || upper_bound(c) <= noise_budget(c);
+}
+
+double PartSplit::noise_budget(const Candidate& c) const {
+  return kNoiseMargin * noise_per_pair_ * static_cast<double>(c.members.size()) * static_cast<double>(frames_);
+}
+
+// Whether the candidate's clusters are not rigid up to the noise and its best sides are.
+bool PartSplit::rigid_within_noise(const Candidate& c) const {
+  if (!(noise_per_pair_ > 0.0) || c.best.empty()) return false;
+  return upper_bound(c) > noise_budget(c) && c.split_sse <= noise_budget(c);
 }
 
 // The pairs of adjacent moving clusters of one kind: the merges that price the yardstick (two
@@ -311,7 +334,21 @@ void PartSplit::decide() {
       best = &c;
     }
   }
-  if (!best || merge_.first < 0 || !(gain > loss_)) return;
+  bool within_noise = false;
+  if (!best || merge_.first < 0 || !(gain > loss_)) {
+    // The yardstick does not pay: the best candidate that leaves its sides rigid up to the noise.
+    best = nullptr;
+    gain = 0.0;
+    for (const auto& c : candidates_) {
+      const double g = gain_of(c);
+      if (g > gain && rigid_within_noise(c)) {
+        gain = g;
+        best = &c;
+      }
+    }
+    if (!best) return;
+    within_noise = true;
+  }
   const double loss = loss_;
   const std::pair<int, int> merge = merge_;
   Split s;
@@ -327,6 +364,7 @@ void PartSplit::decide() {
     s.between = s.parent == best->clusters[0] ? best->clusters[1] : best->clusters[0];
   }
   s.piece = next_id_;
+  s.within_noise = within_noise;
   s.gain = gain;
   s.weakest[0] = merge.first;
   s.weakest[1] = merge.second;

@@ -6,7 +6,13 @@
 // (RMS over the piece, or over the smaller side of a split, whose own fit is determined there
 // even when it is thin: the per-step rule, over the sequence) and
 // its gain is larger than what the cheapest merge of two adjacent moving clusters of one kind
-// would lose: the new boundary must weigh more than the weakest one the steps drew.
+// would lose: the new boundary must weigh more than the weakest one the steps drew. When the
+// noise of the positions is known (noise_per_pair > 0: the squared residual one point pair keeps
+// under the noise alone), a candidate also pays whatever the other boundaries weigh if it turns
+// clusters that are not rigid up to the noise into sides that are: their error above
+// kNoiseMargin x the noise's and its sides' within it (the noise's error, summed over tens of
+// thousands of points and frames, is within a few % of its mean; the rest of the margin is for
+// the boundary vertices the passes have not placed yet).
 //
 // Gain and loss are in the reconstruction figure itself: the sum over frames 1 .. N-1 and
 // vertices of |M_c(f)(x0) - x_f|^2, with M_c(f) the motion of c's kind (identity, rigid or
@@ -44,6 +50,7 @@ struct Split {
   int parent = -1;       // the cluster split (for a piece between two: the one it took most from) ...
   int piece = -1;        // ... and the id of the piece cut from it
   int between = -1;      // a piece between two clusters: the other one (-1 for a split)
+  bool within_noise = false;  // paid by leaving its sides rigid up to the noise, not by the yardstick
   int first_frame = 0;   // the step i after which the two pieces' motions since frame 0 first
                          // differ by more than t_transf (RMS over the smaller piece)
   double gain = 0.0;     // squared error removed by the split
@@ -55,7 +62,8 @@ class PartSplit {
  public:
   PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
            const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
-           int max_passes = 10);
+           int max_passes = 10, double noise_per_pair = 0.0);
+  static constexpr double kNoiseMargin = 1.25;
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   void add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B);
   bool end_pass();
@@ -82,6 +90,9 @@ class PartSplit {
   bool reassign(Candidate& c);
   double gain_of(const Candidate& c) const;
   double upper_bound(const Candidate& c) const;
+  bool rigid_within_noise(const Candidate& c) const;
+  bool could_never_pay(const Candidate& c) const;
+  double noise_budget(const Candidate& c) const;
   void price_merges(const std::set<std::pair<int, int>>& pairs);
   void decide();
 
@@ -93,6 +104,8 @@ class PartSplit {
   std::size_t min_size_;
   double t_transf_;
   int max_passes_;
+  double noise_per_pair_;
+  std::size_t frames_ = 0;  // frames (or steps) of a pass
   int pass_ = 0;
   std::size_t frame_ = 0;
   std::vector<std::map<int, FitSums>> sums_;  // pass 0: per frame, per cluster

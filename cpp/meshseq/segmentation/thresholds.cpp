@@ -107,6 +107,7 @@ Thresholds ThresholdEstimator::estimate() const {
   t.temporal = quantile(temporal, 0.5);
   t.vertex_steps = static_cast<double>(vertices_) * static_cast<double>(std::max<std::size_t>(steps_, 1));
   t.noise_factor = noise_factor(t.vertex_steps, inv_valence_);
+  t.sigma = t.noise / (1.5382 * std::sqrt(2.0) * std::sqrt(1.0 + inv_valence_));
   t.t_static = std::max({t.noise_factor * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
   std::vector<double> ring;
   for (const auto& s : pool_)

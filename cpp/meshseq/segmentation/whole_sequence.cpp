@@ -32,7 +32,7 @@ std::map<int, int> first_frames_of(const Segmenter& seg) {
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
-                                       const PassProgress& progress, bool registered) {
+                                       const PassProgress& progress, bool registered, double point_noise) {
   const Params& p = seg.params();
   int passes = 0;
   auto tick = [&](const char* stage) {
@@ -83,7 +83,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   const std::size_t cap = p.splits < 0 ? clusters : static_cast<std::size_t>(p.splits);
   while (splits.size() < cap) {
     PartSplit search(seg.adjacency(), seg.labels(), kinds_of(seg), X0, static_cast<int>(seg.clusters().size()),
-                    min_size, p.t_transf);
+                    min_size, p.t_transf, 10, registered ? 0.0 : 6.0 * point_noise * point_noise);
     bool more = true;
     while (more) {
       if (registered) {

@@ -24,6 +24,10 @@
 // steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
 // progress    progress(stage, pass): called after each pass (may be empty).
 // registered  the steps come from a matching (see 1.).
+// point_noise sigma per coordinate of the positions' noise (Thresholds::sigma; 0: unknown): for
+//             a dynamic mesh, the split search then also makes a split that leaves its sides
+//             rigid up to that noise (PartSplit, noise_per_pair = 6 sigma^2: the noise of frame
+//             f and of frame 0, 3 sigma^2 each, in every fit from frame 0 to f).
 // Returns the splits made. Memory: one frame at a time, plus per frame and cluster sums.
 #pragma once
 #include <functional>
@@ -43,6 +47,7 @@ using PassProgress = std::function<void(const std::string&, int)>;
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
-                                       const PassProgress& progress = {}, bool registered = false);
+                                       const PassProgress& progress = {}, bool registered = false,
+                                       double point_noise = 0.0);
 
 }  // namespace meshseq

@@ -132,11 +132,14 @@ def _positions(src: FrameSource, store, n0: int):
             yield src.mesh(k)[0][track]
 
 
-def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False) -> int:
+def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False,
+                         point_noise: float = 0.0) -> int:
     """The whole-sequence stage of a finished Segmenter (meshseq._core.finish_over_sequence):
     boundary relaxation (seg.params.relax_rounds rounds), whole-sequence merges
     (seg.params.merge_limit), whole-sequence splits (seg.params.splits), motions refitted. store
-    is the MatchDir of a registered sequence, None for a dynamic mesh. Returns the number of splits made."""
+    is the MatchDir of a registered sequence, None for a dynamic mesh; point_noise the sigma of
+    the positions' noise (ThresholdEstimator's "sigma", 0 when unknown). Returns the number of
+    splits made."""
     p = seg.params
     if p.relax_rounds <= 0 and p.splits == 0 and p.merge_limit <= 0:
         return 0
@@ -147,7 +150,8 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
         bar.step()
 
     made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)),
-                                      lambda: _steps(src, store, "", False), tick, registered=store is not None)
+                                      lambda: _steps(src, store, "", False), tick, registered=store is not None,
+                                      point_noise=point_noise)
     bar.close()
     return made
 
@@ -255,7 +259,9 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
 
     try:
         thresholds: dict[str, Any] = {}
-        if t_static is None or t_transf is None:
+        # Measured also when both thresholds are given, for a dynamic mesh: the split search
+        # uses the positions' noise (PartSplit's noise test).
+        if t_static is None or t_transf is None or mode == "identity":
             est = _core.ThresholdEstimator(V0, F0, registered=store is not None)
             for X, D in steps("thresholds"):
                 est.add_step(X, D)
@@ -271,7 +277,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        finish_over_sequence(seg, src, store, V0, progress)
+        finish_over_sequence(seg, src, store, V0, progress, point_noise=thresholds.get("sigma", 0.0))
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
