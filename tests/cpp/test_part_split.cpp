@@ -12,12 +12,15 @@
 using namespace meshseq;
 
 namespace {
-// Frames 1..4: everything translates by 0.1 f along z; x >= 8 also turns by 0.02 f rad about
-// the line x = 7.5 (y axis direction).
-std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m) {
+// Frames 1..count: everything translates by 0.1 f along z; x >= 8 also turns by `turn` f rad
+// about the line x = 7.5 (y axis direction); Gaussian noise of sigma per coordinate on top.
+std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m, int count = 4, double turn = 0.02,
+                                                    double sigma = 0.0) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, sigma > 0.0 ? sigma : 1.0);
   std::vector<std::vector<Eigen::Vector3d>> out;
-  for (int f = 1; f <= 4; ++f) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (int f = 1; f <= count; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(turn * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
     std::vector<Eigen::Vector3d> X = m.V;
     for (auto& x : X) {
       if (x.x() >= 8.0) {
@@ -25,6 +28,7 @@ std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m) {
         x = R * (x - c) + c;
       }
       x.z() += 0.1 * f;
+      if (sigma > 0.0) x += Eigen::Vector3d(g(rng), g(rng), g(rng));
     }
     out.push_back(X);
   }
@@ -167,22 +171,7 @@ TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is m
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 5 ? 0 : 1;
   const double sigma = 0.002;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> g(0.0, sigma);
-  std::vector<std::vector<Eigen::Vector3d>> frames;
-  for (int f = 1; f <= 6; ++f) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X) {
-      if (x.x() >= 8.0) {
-        const Eigen::Vector3d c(7.5, x.y(), 0);
-        x = R * (x - c) + c;
-      }
-      x.z() += 0.1 * f;
-      x += Eigen::Vector3d(g(rng), g(rng), g(rng));
-    }
-    frames.push_back(X);
-  }
+  const auto frames = frames_of(m, 6, 0.05, sigma);
   auto run = [&](double noise_per_pair) {
     PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 3,
                 0.05, 10, noise_per_pair);
