@@ -323,10 +323,10 @@ PYBIND11_MODULE(_core, mod) {
       },
       py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
       py::arg("registered") = false, py::arg("point_noise") = 0.0,
-      "After the last step: boundary relaxation, whole-sequence merges (a registered sequence) and\n"
-      "splits of parts, then\n"
-      "motions refitted (meshseq/segmentation/whole_sequence.h). positions() iterates the (n,3)\n"
-      "positions of the frame-0 vertices at frames 1..N-1; steps() the (X, D) of every step, as\n"
+      "After the last step: kinds over the sequence, boundary relaxation, whole-sequence merges and\n"
+      "splits of parts, then motions refitted (meshseq/segmentation/whole_sequence.h).\n"
+      "positions() iterates the (n,3) positions of the frame-0 vertices at frames 1..N-1; steps()\n"
+      "the (X, D) of every step, as\n"
       "add_step took them; progress(stage, pass) is called after each pass; registered: the steps\n"
       "come from a matching (the relaxation then works on the steps); point_noise: sigma of the\n"
       "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown). Returns the splits made.");

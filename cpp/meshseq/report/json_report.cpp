@@ -36,6 +36,16 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
+// ,\n  "name": [item, ...] with one item a line, [] when empty; item(x) writes one.
+template <class T, class Item>
+void list(std::ostream& o, const char* name, const std::vector<T>& items, Item item) {
+  o << ",\n  \"" << name << "\": [";
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    o << (k ? ",\n" : "\n") << "    ";
+    item(items[k]);
+  }
+  o << (items.empty() ? "]" : "\n  ]");
+}
 std::string vec(const Eigen::Vector3d& v) { return "[" + num(v(0)) + ", " + num(v(1)) + ", " + num(v(2)) + "]"; }
 std::string mat(const Eigen::Matrix3d& m) {
   return "[" + vec(m.row(0).transpose()) + ", " + vec(m.row(1).transpose()) + ", " + vec(m.row(2).transpose()) + "]";
@@ -125,32 +135,22 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "}";
     first = false;
   }
-  o << "\n  ],\n  \"splits\": [";
-  first = true;
-  for (const auto& w : seg.splits()) {
-    o << (first ? "\n" : ",\n") << "    {\"parent\": " << w.parent << ", \"piece\": " << w.piece << ", \"between\": "
+  o << "\n  ]";
+  // What the whole-sequence stage changed.
+  list(o, "splits", seg.splits(), [&](const Split& w) {
+    o << "{\"parent\": " << w.parent << ", \"piece\": " << w.piece << ", \"between\": "
       << (w.between < 0 ? std::string("null") : std::to_string(w.between))
-      << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << w.first_frame << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": ["
-      << w.weakest[0] << ", " << w.weakest[1] << "], \"loss\": " << num(w.loss / (d * d)) << "}";
-    first = false;
-  }
-  o << (first ? "]" : "\n  ]");
-  o << ",\n  \"kinds_over_sequence\": [";
-  first = true;
-  for (const auto& k : seg.kind_changes()) {
-    o << (first ? "\n" : ",\n") << "    {\"cluster\": " << k.cluster << ", \"kind\": " << json_string(to_string(k.to))
+      << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << w.first_frame
+      << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": [" << w.weakest[0] << ", " << w.weakest[1]
+      << "], \"loss\": " << num(w.loss / (d * d)) << "}";
+  });
+  list(o, "kinds_over_sequence", seg.kind_changes(), [&](const KindChange& k) {
+    o << "{\"cluster\": " << k.cluster << ", \"kind\": " << json_string(to_string(k.to))
       << ", \"ratio\": " << num(k.ratio) << "}";
-    first = false;
-  }
-  o << (first ? "]" : "\n  ]");
-  o << ",\n  \"merges\": [";
-  first = true;
-  for (const auto& m : seg.merges()) {
-    o << (first ? "\n" : ",\n") << "    {\"cluster\": " << m.cluster << ", \"into\": " << m.into
-      << ", \"ratio\": " << num(m.ratio) << "}";
-    first = false;
-  }
-  o << (first ? "]" : "\n  ]");
+  });
+  list(o, "merges", seg.merges(), [&](const Merge& m) {
+    o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"ratio\": " << num(m.ratio) << "}";
+  });
   // Extra members from the caller, spliced into the top-level object.
   std::string extra = r.extra;
   const auto lb = extra.find('{'), rb = extra.rfind('}');

@@ -15,14 +15,6 @@ std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
   for (const auto& r : seg.clusters()) k[r.id] = r.kind;
   return k;
 }
-// Every step as its pair of positions of the frame-0 vertices: (X, X + D).
-void for_pairs(const StepsPass& steps, const StepUse& use) {
-  steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
-    std::vector<Eigen::Vector3d> Y(X.size());
-    for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
-    use(X, Y);
-  });
-}
 std::map<int, int> first_frames_of(const Segmenter& seg) {
   std::map<int, int> f;
   for (const auto& r : seg.clusters()) f[r.id] = r.first_frame;
@@ -39,18 +31,26 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (progress) progress(stage, ++passes);
   };
   const std::size_t min_size = p.min_cluster_vertices(X0.size());
+  // One pass of the motions the relaxation and the split search judge by: for a registered
+  // sequence every step's pair of positions (X, X + D), its tracked positions since frame 0
+  // drifting; for a dynamic mesh the positions at frames 1 .. N-1.
+  auto motions_pass = [&](auto& judge) {
+    if (!registered) {
+      positions([&](const std::vector<Eigen::Vector3d>& X) { judge.add_frame(X); });
+      return;
+    }
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+      std::vector<Eigen::Vector3d> Y(X.size());
+      for (std::size_t v = 0; v < X.size(); ++v) Y[v] = X[v] + D[v];
+      judge.add_pair(X, Y);
+    });
+  };
   auto relax = [&] {
     if (p.relax_rounds <= 0) return;
     SequenceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0, 3, min_size);
     std::size_t moved = 0;
     for (int round = 0; round < p.relax_rounds; ++round) {
-      if (registered) {
-        for_pairs(steps, [&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& Y) {
-          r.add_pair(X, Y);
-        });
-      } else {
-        positions([&](const std::vector<Eigen::Vector3d>& X) { r.add_frame(X); });
-      }
+      motions_pass(r);
       tick("boundaries");
       const std::size_t m = r.end_round();
       moved += m;
@@ -86,13 +86,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
                     min_size, p.t_transf, 10, registered ? 0.0 : 6.0 * point_noise * point_noise);
     bool more = true;
     while (more) {
-      if (registered) {
-        for_pairs(steps, [&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& Y) {
-          search.add_pair(X, Y);
-        });
-      } else {
-        positions([&](const std::vector<Eigen::Vector3d>& X) { search.add_frame(X); });
-      }
+      motions_pass(search);
       tick("parts");
       more = search.end_pass();
     }
