@@ -35,6 +35,23 @@ std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m, int c
   return out;
 }
 
+// The strip x 0..14 at frame f: the middle 5 <= x <= 9 slides along y by 0.05 f more than the
+// rest, which translates by 0.1 f along z; labelled 0 (x <= 7), 1 (7 < x < 12) and 2 (x >= 12).
+std::vector<Eigen::Vector3d> sliding_middle(const TriangleMesh& m, int f) {
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (auto& x : X) {
+    if (x.x() >= 5 && x.x() <= 9) x.y() += 0.05 * f;
+    x.z() += 0.1 * f;
+  }
+  return X;
+}
+
+std::vector<int> sliding_middle_labels(const TriangleMesh& m) {
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 7 ? 0 : m.V[v].x() < 12 ? 1 : 2;
+  return labels;
+}
+
 PartSplit search(const TriangleMesh& m, const std::vector<int>& labels, int clusters) {
   std::map<int, ClusterKind> kinds;
   for (int c = 0; c < clusters; ++c) kinds[c] = ClusterKind::rigid;
@@ -90,17 +107,9 @@ TEST_CASE("A part between two clusters, half in each, is cut from both", "[split
   // translates along z; the steps gave its halves to cluster 0 (x <= 7) and cluster 1, and cut
   // x >= 12 off as cluster 2 (which moves with 1: the weakest boundary, free to merge).
   const TriangleMesh m = test::grid(14, 2);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 7 ? 0 : m.V[v].x() < 12 ? 1 : 2;
+  const std::vector<int> labels = sliding_middle_labels(m);
   std::vector<std::vector<Eigen::Vector3d>> frames;
-  for (int f = 1; f <= 4; ++f) {
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X) {
-      if (x.x() >= 5 && x.x() <= 9) x.y() += 0.05 * f;
-      x.z() += 0.1 * f;
-    }
-    frames.push_back(X);
-  }
+  for (int f = 1; f <= 4; ++f) frames.push_back(sliding_middle(m, f));
   PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
               m.V, 3, 3, 0.05);
   bool more = true;
@@ -127,22 +136,13 @@ TEST_CASE("On the steps of a registered sequence the piece between is found from
   // the step alike (the tracked positions of a registered sequence drift along the surface,
   // not rigidly; each step's motion does not).
   const TriangleMesh m = test::grid(14, 2);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 7 ? 0 : m.V[v].x() < 12 ? 1 : 2;
-  auto at = [&](int f) {
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X) {
-      if (x.x() >= 5 && x.x() <= 9) x.y() += 0.05 * f;
-      x.z() += 0.1 * f;
-    }
-    return X;
-  };
+  const std::vector<int> labels = sliding_middle_labels(m);
   PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
               m.V, 3, 3, 0.03);
   bool more = true;
   for (int pass = 0; more && pass < 20; ++pass) {
     for (int f = 0; f < 4; ++f) {
-      std::vector<Eigen::Vector3d> A = at(f), B = at(f + 1);
+      std::vector<Eigen::Vector3d> A = sliding_middle(m, f), B = sliding_middle(m, f + 1);
       for (std::size_t v = 0; v < A.size(); ++v)
         if (m.V[v].y() == 1.0) {
           A[v].x() += 0.3 * f;
