@@ -302,18 +302,16 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra)))
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
+        # What the relaxation and the split search compare (finish_over_sequence's motions_pass).
+        judged = (": on the motions since frame 0" if mode == "identity" else
+                  ": on every step's motion (tracked positions drift)")
         doc["parameters"]["derived"]["error"] = f"{error}: the paper's advice for a {kind}" if error_derived else None
-        doc["parameters"]["derived"]["relax_rounds"] = (
-            f"{relax_rounds} for a {kind}" + (": on the motions since frame 0" if mode == "identity" else
-                                              ": on every step's motion (tracked positions drift)")
-            if relax_derived else None)
+        doc["parameters"]["derived"]["relax_rounds"] = f"{relax_rounds} for a {kind}{judged}" if relax_derived else None
         doc["parameters"]["derived"]["merge_limit"] = (
             f"{merge_limit:g}: merge where the motions differ by no more than the steps' errors could make"
             if merge_derived else None)
         doc["parameters"]["derived"]["splits"] = (
-            ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}"
-            + (": on the motions since frame 0" if mode == "identity" else
-               ": on every step's motion (tracked positions drift)")
+            ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}{judged}"
             if splits_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
     finally:
