@@ -15,6 +15,9 @@ double quantile(std::vector<double> v, double q) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
+// `noise` over sigma_D for Gaussian noise: the median of a Maxwell length (1.5382 sigma_D) of
+// D_v minus the mean of its k neighbours' (variance 1 + 1/k times D_v's).
+double noise_over_sigma_d(double inv_valence) { return 1.5382 * std::sqrt(1.0 + inv_valence); }
 }  // namespace
 
 ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, bool registered, std::size_t sample,
@@ -50,7 +53,7 @@ double ThresholdEstimator::noise_factor(double vertex_steps, double inv_valence)
     const double mid = 0.5 * (lo + hi);
     (tail(mid) > target ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi) / (1.5382 * std::sqrt(1.0 + inv_valence));
+  return 0.5 * (lo + hi) / noise_over_sigma_d(inv_valence);
 }
 
 void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
@@ -107,7 +110,7 @@ Thresholds ThresholdEstimator::estimate() const {
   t.temporal = quantile(temporal, 0.5);
   t.vertex_steps = static_cast<double>(vertices_) * static_cast<double>(std::max<std::size_t>(steps_, 1));
   t.noise_factor = noise_factor(t.vertex_steps, inv_valence_);
-  t.sigma = t.noise / (1.5382 * std::sqrt(2.0) * std::sqrt(1.0 + inv_valence_));
+  t.sigma = t.noise / (noise_over_sigma_d(inv_valence_) * std::sqrt(2.0));  // sigma_D = sqrt 2 sigma
   t.t_static = std::max({t.noise_factor * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
   std::vector<double> ring;
   for (const auto& s : pool_)
