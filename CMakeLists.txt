@@ -22,6 +22,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/output/output_dir.cpp
   cpp/meshseq/output/palette.cpp
   cpp/meshseq/report/json_report.cpp
+  cpp/meshseq/matching/surface_patches.cpp
   cpp/meshseq/matching/projection.cpp
   cpp/meshseq/matching/decimate.cpp
   cpp/meshseq/remapping/remap.cpp

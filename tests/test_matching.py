@@ -11,6 +11,7 @@ import pytest
 from meshseq import _core, synthetic
 from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, flipped_area, match_pair, predicted_motion
+from meshseq.matching.patches import refine_patches
 from meshseq.matching.sequence import RegistrationWarning
 from meshseq.matching.store import MatchDir
 
@@ -43,6 +44,41 @@ def test_cpd_recovers_known_deformation(surfaces, deform):
     r = deformable_cpd(A, deform(B), y_weights=vertex_areas(A, FA), x_weights=vertex_areas(B, FB))
     err = np.linalg.norm(r.registered - deform(A), axis=1) / diag
     assert err.mean() <= 0.01, err.mean()
+
+
+def test_patches_take_a_smooth_error_out_of_a_registration(surfaces):
+    """A rigid motion registered with a smooth error along the surface (as CPD's field errs):
+    the rigid patches, fitted onto the next surface, halve it."""
+    A, FA, B, FB, diag = surfaces
+    truth, X = rigid(A), rigid(B)
+    error = np.stack([0.03 * np.sin(2 * A[:, 0]) + 0.02, 0.02 * np.cos(A[:, 0]), 0 * A[:, 0]], axis=1)
+    R = _core.project(X, FB, truth + error)
+    refined = _core.project(X, FB, refine_patches(A, FA, R, X, FB, 0.03))
+    before = np.linalg.norm(R - truth, axis=1).mean() / diag
+    after = np.linalg.norm(refined - truth, axis=1).mean() / diag
+    assert before > 0.005 and after <= 0.5 * before, (before, after)
+    assert refine_patches(A, FA, R, X, FB, 0.0) is R  # patch 0: CPD alone
+
+
+def articulate(P):
+    """The tube's far half (x > 1.5) turned by 20 degrees about the joint at x = 1.5."""
+    a = np.radians(20.0)
+    R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
+    Q = P.copy()
+    far = P[:, 0] > 1.5
+    Q[far] = (P[far] - [1.5, 0, 0]) @ R.T + [1.5, 0, 0]
+    return Q
+
+
+def test_match_pair_is_closer_with_patches_and_judges_cpd_itself(surfaces):
+    A, FA, B, FB, diag = surfaces
+    plain = match_pair(A, FA, articulate(B), FB, MatchOptions(patch=0.0))
+    patched = match_pair(A, FA, articulate(B), FB, MatchOptions())
+    err = [np.linalg.norm(A + m.displacement - articulate(A), axis=1).mean() / diag for m in (plain, patched)]
+    assert err[1] < err[0], err
+    assert patched.quality["distortion"] > 0.0  # CPD's field, not the rigid patches', is judged
+    with pytest.raises(ValueError):
+        MatchOptions(patch=1.0)
 
 
 def test_cpd_with_outlier_weight_survives_outliers(surfaces):

@@ -1,5 +1,8 @@
 // meshseq._core: the C++ core seen from Python, numpy arrays in and out.
 // The algorithm lives in cpp/meshseq/; this file only converts.
+#include <memory>
+#include <optional>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -9,6 +12,7 @@
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/matching/decimate.h"
 #include "meshseq/matching/projection.h"
+#include "meshseq/matching/surface_patches.h"
 #include "meshseq/remapping/remap.h"
 #include "meshseq/io/sequence_input.h"
 #include "meshseq/output/output_dir.h"
@@ -216,6 +220,57 @@ PYBIND11_MODULE(_core, mod) {
       py::arg("vertices"), py::arg("triangles"), py::arg("points"), py::arg("mode") = "closest",
       "Project points onto the mesh: 'closest' point on its triangles (AABB tree) or onto the "
       "'tangent' plane of the nearest vertex (the paper's 3.2).");
+
+  py::class_<SurfaceQueries>(mod, "SurfaceQueries",
+                             "One AABB tree over a mesh's triangles, for repeated closest-point queries.")
+      .def(py::init([](const F64& V, const I32& F) { return std::make_unique<SurfaceQueries>(to_mesh(V, F)); }),
+           py::arg("vertices"), py::arg("triangles"))
+      .def(
+          "closest",
+          [](const SurfaceQueries& s, const F64& Q, const std::optional<I32>& hints, unsigned threads) {
+            const auto q = to_points(Q, "points");
+            std::vector<int> h;
+            if (hints) {
+              auto r = hints->unchecked<1>();
+              h.resize(static_cast<std::size_t>(r.shape(0)));
+              for (std::size_t i = 0; i < h.size(); ++i) h[i] = r(static_cast<py::ssize_t>(i));
+            }
+            ClosestPoints c;
+            {
+              py::gil_scoped_release nogil;
+              c = s.closest(q, h, threads);
+            }
+            py::array_t<int> f(static_cast<py::ssize_t>(c.faces.size()));
+            auto w = f.mutable_unchecked<1>();
+            for (std::size_t i = 0; i < c.faces.size(); ++i) w(static_cast<py::ssize_t>(i)) = c.faces[i];
+            return py::make_tuple(from_points(c.points), from_points(c.normals), f);
+          },
+          py::arg("points"), py::arg("hints") = std::nullopt, py::arg("threads") = 0,
+          "(closest points on the triangles, unit normals of their triangles, triangle indices); "
+          "hints: a triangle near each answer (a previous answer), where the search starts; the "
+          "queries are shared among `threads` threads (0: one a core).");
+
+  mod.def(
+      "surface_patches",
+      [](const F64& V, const I32& F, const I32& centres, std::size_t k) {
+        const TriangleMesh m = to_mesh(V, F);
+        auto c = centres.unchecked<1>();
+        std::vector<int> cs(static_cast<std::size_t>(c.shape(0)));
+        for (std::size_t i = 0; i < cs.size(); ++i) cs[i] = c(static_cast<py::ssize_t>(i));
+        std::vector<std::vector<int>> rows;
+        {
+          py::gil_scoped_release nogil;
+          rows = surface_patches(m, cs, k);
+        }
+        py::array_t<int> a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(k)});
+        auto w = a.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < rows.size(); ++i)
+          for (std::size_t j = 0; j < k; ++j) w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = rows[i][j];
+        return a;
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("centres"), py::arg("k"),
+      "(#centres, k) int32: the k vertices nearest each centre along the mesh (Dijkstra over "
+      "its edges), nearest first; -1 pads a component with fewer than k vertices.");
 
   mod.def(
       "decimate",

@@ -9,6 +9,7 @@
 #include "meshseq/io/npy.h"
 #include "meshseq/matching/decimate.h"
 #include "meshseq/matching/projection.h"
+#include "meshseq/matching/surface_patches.h"
 #include "meshseq/remapping/remap.h"
 
 using namespace meshseq;
@@ -29,6 +30,42 @@ TEST_CASE("Closest points on a square", "[projection]") {
   CHECK((P[0] - Eigen::Vector3d(0.25, 0.5, 0)).norm() < 1e-12);
   CHECK((P[1] - Eigen::Vector3d(1.0, 0.5, 0)).norm() < 1e-12);
   CHECK((P[2] - Eigen::Vector3d(0, 0, 0)).norm() < 1e-12);
+}
+
+TEST_CASE("Surface queries: the closest point, its triangle's normal, the same from a hint", "[projection]") {
+  const SurfaceQueries s(square());
+  const std::vector<Eigen::Vector3d> Q{{0.25, 0.5, 2.0}, {2.0, 0.5, -1.0}, {0.9, 0.2, -0.5}};
+  const ClosestPoints c = s.closest(Q, {}, 2);
+  CHECK((c.points[0] - Eigen::Vector3d(0.25, 0.5, 0)).norm() < 1e-12);
+  CHECK((c.points[1] - Eigen::Vector3d(1.0, 0.5, 0)).norm() < 1e-12);
+  CHECK(c.faces[2] == 0);  // (0.9, 0.2) lies in triangle {0, 1, 2}
+  for (const auto& n : c.normals) CHECK((n - Eigen::Vector3d(0, 0, 1)).norm() < 1e-12);
+  // A hint on the wrong triangle (the other one, whose plane holds the answer too) still
+  // gives the exact closest point.
+  const ClosestPoints h = s.closest(Q, {1, 0, 1}, 1);
+  for (std::size_t k = 0; k < Q.size(); ++k) CHECK((h.points[k] - c.points[k]).norm() < 1e-12);
+}
+
+TEST_CASE("Surface patches follow the mesh, not the space around it", "[patches]") {
+  // Two unit grids 0.1 apart in z: near in space, apart along the surface.
+  TriangleMesh two = grid(4);
+  const std::size_t n = two.V.size();
+  for (std::size_t v = 0; v < n; ++v) two.V.push_back(two.V[v] + Eigen::Vector3d(0, 0, 0.1));
+  const std::size_t f = two.F.size();
+  for (std::size_t k = 0; k < f; ++k)
+    two.F.push_back({two.F[k][0] + static_cast<int>(n), two.F[k][1] + static_cast<int>(n), two.F[k][2] + static_cast<int>(n)});
+  const auto rows = surface_patches(two, {0, 12}, 9);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0][0] == 0);
+  for (int v : rows[0]) CHECK((v >= 0 && v < static_cast<int>(n)));  // never the other sheet
+  for (int v : rows[1]) CHECK((v >= 0 && v < static_cast<int>(n)));
+  // Nearest first: the corner's own edge neighbours come before the diagonal one.
+  CHECK(std::set<int>(rows[0].begin() + 1, rows[0].begin() + 3) == std::set<int>{1, 5});
+  // A component smaller than the patch: padded with -1.
+  const auto small = surface_patches(square(), {0}, 6);
+  CHECK(small[0][3] >= 0);
+  CHECK(small[0][4] == -1);
+  CHECK(small[0][5] == -1);
 }
 
 TEST_CASE("Tangent-plane projection drops the normal component", "[projection]") {

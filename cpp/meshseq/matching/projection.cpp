@@ -11,6 +11,10 @@
 
 #include <boost/iterator/counting_iterator.hpp>
 
+#include <algorithm>
+#include <stdexcept>
+#include <thread>
+
 namespace meshseq {
 
 namespace {
@@ -58,6 +62,68 @@ std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std
   tree.accelerate_distance_queries();
   std::vector<Eigen::Vector3d> out(Q.size());
   for (std::size_t k = 0; k < Q.size(); ++k) out[k] = eig(tree.closest_point(pt(Q[k])));
+  return out;
+}
+
+struct SurfaceQueries::Impl {
+  std::vector<Triangle> tris;
+  std::vector<Eigen::Vector3d> normals;
+  Tree tree;
+};
+
+SurfaceQueries::SurfaceQueries(const TriangleMesh& mesh) : impl_(new Impl) {
+  impl_->tris.reserve(mesh.F.size());
+  for (const auto& f : mesh.F) {
+    impl_->tris.emplace_back(pt(mesh.V[f[0]]), pt(mesh.V[f[1]]), pt(mesh.V[f[2]]));
+    const Eigen::Vector3d n = (mesh.V[f[1]] - mesh.V[f[0]]).cross(mesh.V[f[2]] - mesh.V[f[0]]);
+    const double len = n.norm();
+    impl_->normals.push_back(len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero());
+  }
+  if (impl_->tris.empty()) return;
+  impl_->tree.insert(impl_->tris.begin(), impl_->tris.end());
+  impl_->tree.build();
+  impl_->tree.accelerate_distance_queries();
+  impl_->tree.closest_point(pt(mesh.V[mesh.F[0][0]]));  // builds the search structure before it is shared
+}
+
+SurfaceQueries::~SurfaceQueries() { delete impl_; }
+
+std::size_t SurfaceQueries::faces() const { return impl_->tris.size(); }
+
+ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, const std::vector<int>& hints,
+                                      unsigned threads) const {
+  ClosestPoints out{std::vector<Eigen::Vector3d>(Q.size()), std::vector<Eigen::Vector3d>(Q.size()),
+                    std::vector<int>(Q.size(), -1)};
+  if (impl_->tris.empty() || Q.empty()) return out;
+  if (!hints.empty() && hints.size() != Q.size()) throw std::invalid_argument("closest: one hint per point");
+  const auto first = impl_->tris.cbegin();
+  const auto query = [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      const Point3 q = pt(Q[k]);
+      Tree::Point_and_primitive_id hit;
+      const int h = hints.empty() ? -1 : hints[k];
+      if (h >= 0 && static_cast<std::size_t>(h) < impl_->tris.size()) {
+        const auto it = first + h;
+        // The hint must lie on its triangle: the closest point of the triangle itself.
+        const Point3 on = Kernel().construct_projected_point_3_object()(*it, q);
+        hit = impl_->tree.closest_point_and_primitive(q, Tree::Point_and_primitive_id(on, it));
+      } else {
+        hit = impl_->tree.closest_point_and_primitive(q);
+      }
+      out.points[k] = eig(hit.first);
+      out.faces[k] = static_cast<int>(hit.second - first);
+      out.normals[k] = impl_->normals[static_cast<std::size_t>(out.faces[k])];
+    }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, Q.size() / 1024 + 1));
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (Q.size() + threads - 1) / threads;
+  for (unsigned i = 0; i < threads; ++i) {
+    const std::size_t from = i * chunk, to = std::min(Q.size(), from + chunk);
+    if (from < to) pool.emplace_back(query, from, to);
+  }
+  for (auto& th : pool) th.join();
   return out;
 }
 

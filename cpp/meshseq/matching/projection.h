@@ -6,6 +6,13 @@
 //   the paper's projection: Q[k] onto the tangent plane of its nearest vertex of mesh,
 //   along that vertex's normal (area-weighted face normals); where the vertex has no
 //   normal (isolated), the vertex itself.
+// SurfaceQueries(mesh): one AABB tree over the triangles of mesh, for repeated queries.
+//   closest(Q, hints, threads) -> (P, N, face): P as project_closest, N[k] the unit normal
+//   of the triangle face[k] that P[k] lies on (zero for a degenerate triangle). hints, when
+//   not empty, gives for every query a triangle near its answer (the answer of a previous,
+//   nearby query), which the search starts from. The queries are shared among `threads`
+//   threads (0: one a core). For ICP, which needs the point and the plane it lies in and
+//   asks again from nearby points at every iteration.
 // nearest_vertices(V, Q) -> index of the vertex of V nearest to each Q[k] (k-d tree).
 // Inputs are #Q by 3 points; mesh a TriangleMesh (V, F). Thread-safe, no global state.
 #pragma once
@@ -17,6 +24,24 @@ namespace meshseq {
 
 std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q);
 std::vector<Eigen::Vector3d> project_tangent(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q);
+struct ClosestPoints {
+  std::vector<Eigen::Vector3d> points, normals;
+  std::vector<int> faces;
+};
+class SurfaceQueries {
+ public:
+  explicit SurfaceQueries(const TriangleMesh& mesh);
+  ~SurfaceQueries();
+  SurfaceQueries(const SurfaceQueries&) = delete;
+  SurfaceQueries& operator=(const SurfaceQueries&) = delete;
+  ClosestPoints closest(const std::vector<Eigen::Vector3d>& Q, const std::vector<int>& hints = {},
+                        unsigned threads = 0) const;
+  std::size_t faces() const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
 std::vector<int> nearest_vertices(const std::vector<Eigen::Vector3d>& V, const std::vector<Eigen::Vector3d>& Q);
 
 }  // namespace meshseq

@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 
 from .. import _core
 from .cpd import deformable_cpd, vertex_areas
+from .patches import refine_patches
 
 PROJECTIONS = ("closest", "tangent")
 
@@ -22,15 +23,19 @@ PROJECTIONS = ("closest", "tangent")
 @dataclass
 class MatchOptions:
     """beta, lam (CPD's lambda), w, tol, max_iter: CPD's parameters and defaults (normalised
-    units; Myronenko & Song 2010). projection: 'closest' (exact closest point on the next
-    frame's triangles, the default) or 'tangent' (the paper's tangent plane of the nearest
-    vertex). workers: parallel worker processes over pairs (0: one per core)."""
+    units; Myronenko & Song 2010). patch: size of the rigid patches that refine CPD's result
+    on the next surface, as a fraction of the vertices (default 0.03, the segmentation's
+    smallest part; 0: CPD alone, as the paper; patches.py). projection: 'closest' (exact
+    closest point on the next frame's triangles, the default) or 'tangent' (the paper's
+    tangent plane of the nearest vertex). workers: parallel worker processes over pairs
+    (0: one per core)."""
 
     beta: float = 2.0
     lam: float = 2.0
     w: float = 0.1
     tol: float = 1e-5
     max_iter: int = 150
+    patch: float = 0.03
     projection: str = "closest"
     workers: int = 0
 
@@ -43,6 +48,8 @@ class MatchOptions:
             raise ValueError("w must be in [0, 1)")
         if self.max_iter < 1 or not self.tol > 0:
             raise ValueError("max_iter must be >= 1 and tol > 0")
+        if not 0 <= self.patch < 1:
+            raise ValueError("patch must be in [0, 1)")
 
     def cpd(self) -> dict:
         d = asdict(self)
@@ -64,6 +71,11 @@ DISTORTION_LIMIT = float(np.log(1.15))
 # face against frame i+1's surface: good pairs of the horse, camel, gears and generated tubes
 # 0.0003-0.072; the camel pair whose head came out mirrored 0.241 (docs/matching.md).
 FLIP_LIMIT = 0.15
+# CPD's fine stage (truncated E-step on every point) when patches refine its result: one
+# iteration. The patches do the fine fitting better; measured, horse pair 01 -> 02 decimated,
+# refined error 0.337 % with 10 fine iterations and 0.338 % with 1, 0.38 s less; generated
+# tubes 0.267 % and 0.268 % (docs/matching.md).
+FINE_ITER_WITH_PATCHES = 1
 
 
 @dataclass
@@ -124,18 +136,22 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     start: (n_i, 3) displacement the registration starts from (None: none; see
     predicted_motion); the displacement returned is still P - V."""
     moving = V if start is None else V + start
-    reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn), **options.cpd())
-    R = reg.registered
+    reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
+                         fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else 10, **options.cpd())
+    C = reg.registered
+    R = refine_patches(V, F, _core.project(Vn, Fn, C, "closest"), Vn, Fn, options.patch) if options.patch > 0 else C
     P = _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
     _, nearest = tree.query(R)
     edge = median_edge(Vn, Fn)
     cover, _ = cKDTree(R).query(Vn)
+    # Distortion and flips judge CPD's own field: rigid patches keep every edge and every
+    # triangle's orientation whatever the field did, so after them neither would show.
     e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
     before = np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
-    after = np.linalg.norm(R[e[:, 0]] - R[e[:, 1]], axis=1)
+    after = np.linalg.norm(C[e[:, 0]] - C[e[:, 1]], axis=1)
     distortion = float(np.median(np.abs(np.log(np.maximum(after, 1e-300) / np.maximum(before, 1e-300)))))
-    flipped = flipped_area(R, F, Vn, Fn, nearest_of=tree)
+    flipped = flipped_area(C, F, Vn, Fn, nearest_of=tree)
     quality = {
         "coverage": float(cover.mean() / edge),
         "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),

@@ -1,0 +1,133 @@
+"""Rigid-patch refinement of a registration onto the next surface (our addition to paper 3.1).
+
+refine_patches(V, R, Vn, Fn, size) takes frame i's vertices V and their registered points R
+(CPD's, projected onto frame i+1's surface) and returns better registered points:
+
+1. every vertex c of frame i is the centre of a patch, its `size` x n nearest vertices (a
+   fixed, evenly spread subset of them, at most PATCH_POINTS, does the fitting);
+2. the patch moves as one rigid body: started from the Horn fit of its points V -> R, the
+   motion is refined by point-to-plane ICP (Gauss-Newton) onto frame i+1's triangles, so
+   that the patch's own shape, not CPD's smooth field, decides where it lands;
+3. every vertex takes the motion of the patch that fits best (smallest RMS distance to the
+   surface) among the patches centred at its size x n / 3 nearest vertices.
+
+Why: CPD's field is smooth at the scale of beta (about half the object), so its error is
+smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
+point-to-plane fitting of a patch against the exact surface does not depend on how either
+frame is sampled. Step 3 keeps the motion sharp at joints: a vertex next to a joint takes
+a patch lying on its own side (one straddling the joint fits worse), as edge-preserving
+filters do. The patch size defaults to the segmentation's smallest part (min_cluster, 3 %
+of the vertices, docs/matching.md): the finest motion the output can resolve. A featureless
+patch (a plane, a cylinder) leaves ICP free to slide along it; the damping then keeps it
+where CPD put it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _core
+
+# Points of a patch that take part in its fit: enough for a 6-parameter fit on a curved
+# patch, few enough that n patches cost about 32 n closest-point queries an iteration.
+PATCH_POINTS = 32
+# Patch centres a patch's area holds (CENTRES_PER_PATCH x n / k centres for patches of k
+# vertices): every vertex lies in the patches of about that many centres.
+CENTRES_PER_PATCH = 24
+# Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
+THREADS = 0
+# Gauss-Newton iterations of every patch's ICP. Measured on generated tubes: the error stops
+# falling after about 6.
+ICP_ITERATIONS = 8
+# Levenberg damping, relative to the patch's own normal matrix scale: directions the
+# surface does not constrain (sliding along a cylinder) stay where CPD left them.
+DAMPING = 1e-3
+
+
+def _rotations(w: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of the rotation vectors w (n, 3) (Rodrigues)."""
+    theta = np.linalg.norm(w, axis=1)
+    k = w / np.maximum(theta, 1e-300)[:, None]
+    K = np.zeros((len(w), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K = K - K.transpose(0, 2, 1)
+    s, c = np.sin(theta)[:, None, None], np.cos(theta)[:, None, None]
+    return np.eye(3)[None] + s * K + (1.0 - c) * (K @ K)
+
+
+def _horn(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Best rotations R (n, 3, 3) and translations t (n, 3) with B ~ A R^T + t, patch by patch
+    (A, B: (n, k, 3)); reflections excluded."""
+    ma, mb = A.mean(1), B.mean(1)
+    H = np.einsum("nki,nkj->nij", A - ma[:, None], B - mb[:, None])
+    U, _, Vt = np.linalg.svd(H)
+    d = np.sign(np.linalg.det(U @ Vt))
+    D = np.ones((len(A), 3))
+    D[:, 2] = np.where(d == 0, 1.0, d)
+    R = np.einsum("nji,nj,nkj->nik", Vt, D, U)
+    return R, mb - np.einsum("nij,nj->ni", R, ma)
+
+
+def patch_centres(V: np.ndarray, count: int) -> np.ndarray:
+    """About `count` vertices of V spread evenly over it: the first vertex of every occupied
+    cell of a cubic grid, its cell size searched so that the count lands near `count`."""
+    if count >= len(V):
+        return np.arange(len(V))
+    h = float(np.max(np.ptp(V, axis=0))) / np.sqrt(count) or 1.0   # count ~ 1 / h^2 on a surface
+    for _ in range(8):
+        _, first = np.unique(np.floor(V / h).astype(np.int64), axis=0, return_index=True)
+        if 0.8 * count <= len(first) <= 1.25 * count:
+            break
+        h *= np.sqrt(len(first) / count)
+    return np.sort(first)
+
+
+def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
+                   size: float) -> np.ndarray:
+    """Registered points (n, 3) of frame i's vertices (V, F), refined from R (n, 3) by rigid
+    patches of size x n vertices fitted onto frame i+1's surface (Vn, Fn); see the module doc.
+    Returns R unchanged when size <= 0 or the frame is too small for patches."""
+    n = len(V)
+    k = min(n, int(round(size * n)))
+    if size <= 0 or k < 8:
+        return R
+    centre = patch_centres(V, max(1, (CENTRES_PER_PATCH * n) // k)).astype(np.int32)
+    members = _core.surface_patches(V, F, centre, k)                      # (c, k), -1 padded
+    c = len(centre)
+    cols = np.unique(np.linspace(0, k - 1, min(k, PATCH_POINTS)).astype(int))
+    patch = members[:, cols]
+    patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
+    P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
+    m = patch.shape[1]
+    rot, t = _horn(P, R[patch])                                           # t: where the centre goes
+    scale = float(np.sqrt((P * P).sum(2).mean())) or 1.0
+    surface = _core.SurfaceQueries(Vn, Fn)
+    hints = None
+    for it in range(ICP_ITERATIONS + 1):
+        Y = np.einsum("nij,nmj->nmi", rot, P) + t[:, None, :]
+        C, N, hints = surface.closest(Y.reshape(-1, 3), hints, THREADS)    # each starts from its last answer
+        C, N = C.reshape(c, m, 3), N.reshape(c, m, 3)
+        d = ((Y - C) * N).sum(2)                                          # signed distances to the surface
+        if it == ICP_ITERATIONS:
+            break
+        J = np.concatenate([np.cross(Y - t[:, None, :], N), N], axis=2)   # d d / d (w, dt)
+        H = np.einsum("nmi,nmj->nij", J, J)
+        H[:, :3, :3] += DAMPING * m * scale * scale * np.eye(3)
+        H[:, 3:, 3:] += DAMPING * m * np.eye(3)
+        x = np.linalg.solve(H, -np.einsum("nmi,nm->ni", J, d)[..., None])[..., 0]
+        rot = _rotations(x[:, :3]) @ rot
+        t = t + x[:, 3:]
+    misfit = (d * d).mean(1)
+    # Every vertex takes the best-fitting patch that holds it: patches written worst first,
+    # so that the best is written last.
+    order = np.argsort(-misfit, kind="stable")
+    owner = np.repeat(order, k)
+    held = members[order].ravel()
+    keep = held >= 0
+    best = np.full(n, -1)
+    best[held[keep]] = owner[keep]
+    out = R.copy()
+    ok = best >= 0                                                        # a vertex in no patch keeps R
+    b = best[ok]
+    out[ok] = np.einsum("nij,nj->ni", rot[b], V[ok] - V[centre][b]) + t[b]
+    return out
