@@ -241,6 +241,26 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
         assert abs(result.cluster(int(ids[n.argmax()]))["first_frame"] - start) <= 1, part
 
 
+def test_unconstrained_sequence_with_cpd_against_the_truth():
+    """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
+    own (the first two seeds): parts as the truth (ARI 0.892 and 0.900 measured; the six
+    seeds of docs/matching.md average 0.900), every start frame exact within one, the part
+    that never moves static, the stretched part stretched."""
+    scores = []
+    for seed in (0, 1):
+        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
+        result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
+        scores.append(np.mean([meshseq.adjusted_rand_index(result.labels[k], seq.parts[k])
+                               for k in range(len(seq.frames))]))
+        for part, start in enumerate(seq.starts):
+            ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
+            c = result.cluster(int(ids[n.argmax()]))
+            assert abs(c["first_frame"] - start) <= 1, (seed, part, c)
+            if seq.kinds[part] != "rigid":
+                assert c["kind"] == seq.kinds[part], (seed, part, c)
+    assert min(scores) >= 0.85 and np.mean(scores) >= 0.88, scores
+
+
 def test_unconstrained_sequence_with_cpd_labels_every_frame():
     seq = synthetic.unconstrained_tube(frames=4, vertices=1500, seed=1)
     result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))

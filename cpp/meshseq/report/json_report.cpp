@@ -151,6 +151,9 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   list(o, "merges", seg.merges(), [&](const Merge& m) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"ratio\": " << num(m.ratio) << "}";
   });
+  list(o, "stretch_merges", seg.stretch_merges(), [&](const Merge& m) {
+    o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio) << "}";
+  });
   // Extra members from the caller, spliced into the top-level object.
   std::string extra = r.extra;
   const auto lb = extra.find('{'), rb = extra.rfind('}');

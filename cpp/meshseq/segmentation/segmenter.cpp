@@ -374,6 +374,13 @@ void Segmenter::apply_merges(const std::vector<int>& labels, const std::vector<M
   adopt_labels(labels);
 }
 
+void Segmenter::apply_stretch_merges(const std::vector<int>& labels, const std::vector<Merge>& m,
+                                     const std::vector<KindChange>& k) {
+  stretch_merges_.insert(stretch_merges_.end(), m.begin(), m.end());
+  adopt_labels(labels);
+  apply_kinds(k);
+}
+
 void Segmenter::begin_refit() {
   old_kinds_.clear();
   for (const auto& c : live_) {

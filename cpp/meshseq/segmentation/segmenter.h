@@ -80,6 +80,10 @@ class Segmenter {
   void apply_kinds(const std::vector<KindChange>& k);
   // Take whole-sequence merges (SequenceMerge) with the labels they left.
   void apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m);
+  // Take whole-sequence stretch merges (SequenceStretchMerge) with the labels they left and
+  // the clusters they made stretched.
+  void apply_stretch_merges(const std::vector<int>& labels, const std::vector<Merge>& m,
+                            const std::vector<KindChange>& k);
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
   // every step they moved (before a cluster's first step, by its parent's kind then), and
   // re-pose frame 0 with them: call begin_refit(), then refit_step(X, D) for every step in
@@ -91,6 +95,7 @@ class Segmenter {
   const std::vector<Event>& events() const { return events_; }
   const std::vector<Split>& splits() const { return splits_; }
   const std::vector<Merge>& merges() const { return merges_; }
+  const std::vector<Merge>& stretch_merges() const { return stretch_merges_; }
   const std::vector<KindChange>& kind_changes() const { return kind_changes_; }
   double reconstruction_rmse() const;
   const Params& params() const { return p_; }
@@ -128,6 +133,7 @@ class Segmenter {
   std::vector<Event> events_;
   std::vector<Split> splits_;
   std::vector<Merge> merges_;
+  std::vector<Merge> stretch_merges_;
   std::vector<KindChange> kind_changes_;
   int step_ = 0;
   int refit_ = -1;  // the next step refit_step expects; -1 outside a refit

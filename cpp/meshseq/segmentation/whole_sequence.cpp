@@ -6,6 +6,7 @@
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
+#include "meshseq/segmentation/sequence_stretch_merge.h"
 
 namespace meshseq {
 
@@ -73,6 +74,17 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     const auto merges = m.merge();
     if (!merges.empty()) {
       seg.apply_merges(m.labels(), merges);
+      relax();
+    }
+  }
+  {
+    SequenceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0);
+    positions([&](const std::vector<Eigen::Vector3d>& X) { m.add_frame(X); });
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
+    tick("stretches");
+    const auto merges = m.merge();
+    if (!merges.empty()) {
+      seg.apply_stretch_merges(m.labels(), merges, m.kinds());
       relax();
     }
   }

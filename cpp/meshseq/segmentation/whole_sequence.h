@@ -10,6 +10,9 @@
 // 2. SequenceMerge, when p.merge_limit > 0 (a registered sequence by default): adjacent
 //    clusters whose motions composed over the steps differ by no more than the steps' errors
 //    could make are merged (Segmenter::apply_merges), then the relaxation runs again.
+// 2b. SequenceStretchMerge (one pass over the positions): adjacent clusters that one uniaxial
+//    stretch since frame 0 explains as well as their own motions become one stretched cluster
+//    (Segmenter::apply_stretch_merges), then the relaxation runs again.
 // 3. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
 //    made clusters): make the new part (cut from one cluster, or from between two) that gains
 //    most when it gains more than the cheapest merge would lose; each is followed by the
