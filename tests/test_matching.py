@@ -243,8 +243,8 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
 
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
-    own (the first two seeds): parts as the truth (ARI 0.892 and 0.900 measured; the six
-    seeds of docs/matching.md average 0.900), every start frame exact within one, the part
+    own (the first two seeds): parts as the truth (ARI 0.899 and 0.900 measured; the six
+    seeds of docs/matching.md average 0.901), every start frame exact within one, the part
     that never moves static, the stretched part stretched."""
     scores = []
     for seed in (0, 1):
@@ -258,6 +258,10 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
             assert abs(c["first_frame"] - start) <= 1, (seed, part, c)
             if seq.kinds[part] != "rigid":
                 assert c["kind"] == seq.kinds[part], (seed, part, c)
+        # No confetti: a cluster the per-step relaxation shrank below min_cluster is merged
+        # (seed 0 kept one of 24 vertices, under the 102 of min_cluster, before).
+        _, sizes = np.unique(result.labels[0], return_counts=True)
+        assert sizes.min() >= result.parameters["min_cluster_vertices"], (seed, sizes)
     assert min(scores) >= 0.85 and np.mean(scores) >= 0.88, scores
 
 

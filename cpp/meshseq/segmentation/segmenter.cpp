@@ -300,7 +300,11 @@ bool Segmenter::relax(const StepPoints& P, std::vector<char>& touched) {
     any = any || active[s];
   }
   if (!any || relax_boundaries(adj_, P, label, kinds, active, p_.t_static) == 0) return false;
-  for (auto& c : live_) c.members.clear();
+  std::vector<std::size_t> before(live_.size());
+  for (std::size_t s = 0; s < live_.size(); ++s) {
+    before[s] = live_[s].members.size();
+    live_[s].members.clear();
+  }
   for (std::size_t v = 0; v < label.size(); ++v)
     if (label[v] >= 0) live_[label[v]].members.push_back(static_cast<int>(v));
   std::vector<Live> kept;
@@ -308,8 +312,11 @@ bool Segmenter::relax(const StepPoints& P, std::vector<char>& touched) {
   for (std::size_t s = 0; s < live_.size(); ++s) {
     Live& c = live_[s];
     if (!c.members.empty()) {
+      // A cluster the relaxation shrank counts as touched: merge_small then takes it when it
+      // fell below min_cluster (an untouched neighbour gives vertices to a touched one).
+      const bool shrank = c.members.size() < before[s];
       kept.push_back(std::move(c));
-      kept_touched.push_back(touched[s]);
+      kept_touched.push_back(touched[s] || shrank);
     } else {
       end_record(c.id);
     }
