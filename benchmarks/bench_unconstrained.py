@@ -1,0 +1,65 @@
+"""Generated unconstrained sequences against their truth: the figure the unconstrained issue asks for.
+
+For seeds 0..N-1, `unconstrained_tube(frames=10, vertices=3000, seed)` (every frame meshed on
+its own, vertex counts alternating about 25 % apart) is matched and segmented with the
+defaults, and compared with the truth: the adjusted Rand index of every frame's labels
+(averaged over the frames), the start frame and kind of the cluster holding most of each part,
+the cluster count and the wall time (matching on both cores, then segmenting). Side by side,
+the same with `--patch 0` (CPD alone, as the paper).
+Needs no ../shared data.
+
+    python benchmarks/bench_unconstrained.py [--seeds 6] [--skip-plain]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import meshseq
+import numpy as np
+from meshseq import synthetic
+from meshseq.matching.pair import MatchOptions
+
+
+def run(seq, patch: float) -> dict:
+    t = time.perf_counter()
+    r = meshseq.segment(seq.frames, match_options=MatchOptions(patch=patch))
+    wall = time.perf_counter() - t
+    ari = np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(seq.frames))])
+    starts, kinds = [], []
+    for part in range(len(seq.starts)):
+        ids, n = np.unique(r.labels[0][seq.parts[0] == part], return_counts=True)
+        c = r.cluster(int(ids[n.argmax()]))
+        starts.append(c["first_frame"])
+        kinds.append(c["kind"])
+    return {"ari": ari, "starts": starts, "kinds": kinds, "clusters": len(r.final_clusters), "wall": wall}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seeds", type=int, default=6)
+    ap.add_argument("--skip-plain", action="store_true", help="no --patch 0 run")
+    args = ap.parse_args()
+    modes = [("patches", MatchOptions().patch)] + ([] if args.skip_plain else [("CPD alone", 0.0)])
+    totals = {name: [] for name, _ in modes}
+    for seed in range(args.seeds):
+        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
+        for name, patch in modes:
+            m = run(seq, patch)
+            totals[name].append(m["ari"])
+            exact = sum(abs(a - b) <= 1 for a, b in zip(m["starts"], seq.starts))
+            print(f"seed {seed} {name:9s}: ARI {m['ari']:.3f}, {m['clusters']} clusters, start frames "
+                  f"{m['starts']} (truth {seq.starts}, {exact}/{len(seq.starts)} within one), kinds "
+                  f"{'/'.join(k[:2] for k in m['kinds'])} (truth {'/'.join(k[:2] for k in seq.kinds)}), "
+                  f"{m['wall']:.1f} s")
+    for name, scores in totals.items():
+        print(f"{name}: mean ARI per frame over seeds 0-{args.seeds - 1}: {np.mean(scores):.4f} "
+              f"(lowest {np.min(scores):.3f})")
+    if len(totals) == 2:
+        a, b = (np.mean(v) for v in totals.values())
+        print(f"ratio of means, patches / CPD alone: {a / b:.2f}")
+
+
+if __name__ == "__main__":
+    main()
