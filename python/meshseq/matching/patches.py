@@ -1,25 +1,30 @@
 """Rigid-patch refinement of a registration onto the next surface (our addition to paper 3.1).
 
-refine_patches(V, R, Vn, Fn, size) takes frame i's vertices V and their registered points R
-(CPD's, projected onto frame i+1's surface) and returns better registered points:
+refine_patches(V, F, R, Vn, Fn, size) takes frame i's mesh (V, F) and its vertices' registered
+points R (CPD's, projected onto frame i+1's surface) and returns better registered points:
 
-1. every vertex c of frame i is the centre of a patch, its `size` x n nearest vertices (a
-   fixed, evenly spread subset of them, at most PATCH_POINTS, does the fitting);
+1. patches: about CENTRES_PER_PATCH x n / k centres spread evenly over frame i (patch_centres),
+   each the centre of a patch of its k = size x n nearest vertices along the mesh
+   (meshseq._core.surface_patches, Dijkstra over the edges); at most PATCH_POINTS of them,
+   evenly spread in distance, do the fitting;
 2. the patch moves as one rigid body: started from the Horn fit of its points V -> R, the
    motion is refined by point-to-plane ICP (Gauss-Newton) onto frame i+1's triangles, so
    that the patch's own shape, not CPD's smooth field, decides where it lands;
-3. every vertex takes the motion of the patch that fits best (smallest RMS distance to the
-   surface) among the patches centred at its size x n / 3 nearest vertices.
+3. every vertex takes the motion of the patch that fits best (smallest mean squared distance
+   of its points to the surface) among the patches that hold it; a vertex no patch holds
+   keeps R.
 
 Why: CPD's field is smooth at the scale of beta (about half the object), so its error is
 smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
 point-to-plane fitting of a patch against the exact surface does not depend on how either
 frame is sampled. Step 3 keeps the motion sharp at joints: a vertex next to a joint takes
 a patch lying on its own side (one straddling the joint fits worse), as edge-preserving
-filters do. The patch size defaults to the segmentation's smallest part (min_cluster, 3 %
-of the vertices, docs/matching.md): the finest motion the output can resolve. A featureless
-patch (a plane, a cylinder) leaves ICP free to slide along it; the damping then keeps it
-where CPD put it.
+filters do. Patches grow along the mesh so that one never jumps across a gap to another part
+(two legs side by side). The patch size defaults to the segmentation's smallest part
+(min_cluster, 3 % of the vertices, docs/matching.md): the finest motion the output can
+resolve. A featureless patch (a plane, a cylinder) leaves ICP free to slide along it; the
+damping then keeps it where CPD put it. A surface that shears strongly inside a patch is not
+rigid there, and CPD alone does better (docs/matching.md).
 """
 
 from __future__ import annotations
@@ -36,8 +41,8 @@ PATCH_POINTS = 32
 CENTRES_PER_PATCH = 24
 # Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
 THREADS = 0
-# Gauss-Newton iterations of every patch's ICP. Measured on generated tubes: the error stops
-# falling after about 6.
+# Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
+# horse pair (0.336 / 0.337 %), 8 and 12 on the generated tubes (0.277 / 0.276 %).
 ICP_ITERATIONS = 8
 # Levenberg damping, relative to the patch's own normal matrix scale: directions the
 # surface does not constrain (sliding along a cylinder) stay where CPD left them.

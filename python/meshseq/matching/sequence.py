@@ -57,6 +57,15 @@ def single_blas_thread() -> None:
                 break
 
 
+def _worker_init() -> None:
+    """A worker process of the pool: one BLAS thread and one thread for the patches'
+    closest-point queries, since the workers already fill the cores."""
+    from . import patches
+
+    single_blas_thread()
+    patches.THREADS = 1
+
+
 def _workers(options: MatchOptions, pairs: int) -> int:
     n = options.workers or os.cpu_count() or 1
     return max(1, min(n, pairs))
@@ -104,10 +113,9 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
             take(*result)
     else:
         # fork where there is one: spawned (and fork-server) workers would re-run the
-        # caller's main script. Each worker then limits its BLAS to one thread, since the
-        # workers already fill the cores.
+        # caller's main script. Each worker then runs one thread (_worker_init).
         method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
-        with ProcessPoolExecutor(n, mp_context=mp.get_context(method), initializer=single_blas_thread) as pool:
+        with ProcessPoolExecutor(n, mp_context=mp.get_context(method), initializer=_worker_init) as pool:
             for result in pool.map(_work, tasks):
                 take(*result)
     bar.close()
