@@ -323,7 +323,9 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("min_cluster", &Params::min_cluster)
       .def_readwrite("relax_rounds", &Params::relax_rounds)
       .def_readwrite("merge_limit", &Params::merge_limit)
-      .def_readwrite("splits", &Params::splits);
+      .def_readwrite("splits", &Params::splits)
+      .def("whole_sequence", &Params::whole_sequence,
+           "Whether the whole-sequence stage runs: some relaxation, merge or split asked.");
 
   py::class_<ThresholdEstimator>(mod, "ThresholdEstimator")
       .def(py::init([](const F64& V, const I32& F, bool registered) {

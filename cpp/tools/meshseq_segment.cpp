@@ -271,7 +271,7 @@ int main(int argc, char** argv) {
         matched ? &tracks : nullptr);
     // Frame k >= 1 as read for every pass after the first: checked against frame 0 when dynamic.
     auto mesh_at = [&](std::size_t k) { return matched ? frames.get(k) : frame(frames, k, f0); };
-    if (p.relax_rounds > 0 || p.splits != 0 || p.merge_limit > 0) {
+    if (p.whole_sequence()) {
       // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
       // pass (through the tracking when matched; from the cache's binary copies, not parsed
       // again), and the steps for the refit.

@@ -42,6 +42,7 @@ class Params:
     merge_limit: float
     splits: int
     def __init__(self) -> None: ...
+    def whole_sequence(self) -> bool: ...
 
 def finish_over_sequence(segmenter: "Segmenter", X0: F64, positions: Callable[[], Iterable[F64]],
                          steps: Callable[[], Iterable[tuple[F64, F64]]],

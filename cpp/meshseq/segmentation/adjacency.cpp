@@ -33,4 +33,12 @@ Adjacency::Adjacency(std::size_t n, const std::vector<std::array<int, 3>>& F) {
   nbr_.shrink_to_fit();
 }
 
+std::set<std::pair<int, int>> adjacent_label_pairs(const Adjacency& adj, const std::vector<int>& labels) {
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t v = 0; v < labels.size(); ++v)
+    for (int u : adj.neighbours(static_cast<int>(v)))
+      if (labels[u] > labels[v]) pairs.emplace(labels[v], labels[u]);
+  return pairs;
+}
+
 }  // namespace meshseq

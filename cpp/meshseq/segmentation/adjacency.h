@@ -3,9 +3,12 @@
 // Built from the triangle list F (#F by 3 vertex indices into 0..n-1), so that it holds
 // for any triangle soup, manifold or not (Surface_mesh refuses non-manifold faces).
 // neighbours(v) lists the vertices sharing an edge with v, each once.
+// adjacent_label_pairs(adj, labels): every pair (a, b), a < b, of labels that some edge joins.
 #pragma once
 #include <array>
 #include <cstdint>
+#include <set>
+#include <utility>
 #include <vector>
 
 namespace meshseq {
@@ -28,5 +31,7 @@ class Adjacency {
   std::vector<std::int64_t> offsets_;
   std::vector<int> nbr_;
 };
+
+std::set<std::pair<int, int>> adjacent_label_pairs(const Adjacency& adj, const std::vector<int>& labels);
 
 }  // namespace meshseq

@@ -19,6 +19,7 @@
 //              cut from one cluster or from between two, when it gains more than the
 //              cheapest merge of two clusters would lose); -1: while one pays; 0: none
 // min_cluster_vertices(n)  min_cluster of n vertices, as a vertex count (rounded up)
+// whole_sequence()  whether the whole-sequence stage runs: some relaxation, merge or split asked
 // The command line takes t_static and t_transf as fractions of frame 0's bounding-box
 // diagonal and resolves them; this struct always holds input units.
 #pragma once
@@ -50,6 +51,8 @@ struct Params {
   // vertices' error and the merge bound more generous; but that noise averages out over a
   // cluster's fit, so only motions alike within a fraction of t_static merge.)
   double step_error() const { return t_static * std::sqrt(3.0) / 2.795; }
+
+  bool whole_sequence() const { return relax_rounds > 0 || splits != 0 || merge_limit > 0.0; }
 
   std::size_t min_cluster_vertices(std::size_t n) const {
     return static_cast<std::size_t>(std::ceil(min_cluster * static_cast<double>(n)));

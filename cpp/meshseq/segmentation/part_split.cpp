@@ -298,11 +298,8 @@ bool PartSplit::rigid_within_noise(const Candidate& c) const {
 // between may be cut from.
 std::set<std::pair<int, int>> PartSplit::adjacent_moving_pairs() const {
   std::set<std::pair<int, int>> pairs;
-  for (std::size_t v = 0; v < labels_.size(); ++v)
-    for (int u : adj_.neighbours(static_cast<int>(v))) {
-      const int a = labels_[v], b = labels_[u];
-      if (a < b && kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
-    }
+  for (const auto& [a, b] : adjacent_label_pairs(adj_, labels_))
+    if (kind_of_.at(a) == kind_of_.at(b) && kind_of_.at(a) != ClusterKind::static_) pairs.emplace(a, b);
   return pairs;
 }
 

@@ -67,10 +67,7 @@ std::vector<Merge> SequenceMerge::merge() {
   if (step_centres_.empty()) return done;
   for (auto& [id, c] : clusters_) compose(c);
   for (;;) {
-    std::set<std::pair<int, int>> pairs;
-    for (std::size_t v = 0; v < labels_.size(); ++v)
-      for (int u : adj_.neighbours(static_cast<int>(v)))
-        if (labels_[u] != labels_[v]) pairs.emplace(std::min(labels_[u], labels_[v]), std::max(labels_[u], labels_[v]));
+    const auto pairs = adjacent_label_pairs(adj_, labels_);
     double best = limit_;
     std::pair<int, int> pick{-1, -1};
     for (const auto& [a, b] : pairs) {

@@ -60,10 +60,7 @@ bool SequenceStretchMerge::passes(const std::vector<FitSums>& a, ClusterKind ka,
 std::vector<Merge> SequenceStretchMerge::merge() {
   std::vector<Merge> done;
   for (;;) {
-    std::set<std::pair<int, int>> pairs;
-    for (std::size_t v = 0; v < labels_.size(); ++v)
-      for (int u : adj_.neighbours(static_cast<int>(v)))
-        if (labels_[u] != labels_[v]) pairs.emplace(std::min(labels_[u], labels_[v]), std::max(labels_[u], labels_[v]));
+    const auto pairs = adjacent_label_pairs(adj_, labels_);
     double best_fit = kStretchMergeFit, best_gain = 0.0;
     std::pair<int, int> pick{-1, -1};
     for (const auto& [a, b] : pairs) {

@@ -140,8 +140,7 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
     is the MatchDir of a registered sequence, None for a dynamic mesh; point_noise the sigma of
     the positions' noise (ThresholdEstimator's "sigma", 0 when unknown). Returns the number of
     splits made."""
-    p = seg.params
-    if p.relax_rounds <= 0 and p.splits == 0 and p.merge_limit <= 0:
+    if not seg.params.whole_sequence():
         return 0
     bar = Progress("whole sequence", 0, progress)
 
