@@ -1,5 +1,6 @@
 // meshseq._core: the C++ core seen from Python, numpy arrays in and out.
 // The algorithm lives in cpp/meshseq/; this file only converts.
+#include <algorithm>
 #include <memory>
 #include <optional>
 
@@ -229,21 +230,15 @@ PYBIND11_MODULE(_core, mod) {
           "closest",
           [](const SurfaceQueries& s, const F64& Q, const std::optional<I32>& hints, unsigned threads) {
             const auto q = to_points(Q, "points");
-            std::vector<int> h;
-            if (hints) {
-              auto r = hints->unchecked<1>();
-              h.resize(static_cast<std::size_t>(r.shape(0)));
-              for (std::size_t i = 0; i < h.size(); ++i) h[i] = r(static_cast<py::ssize_t>(i));
-            }
+            const std::vector<int> h = hints ? std::vector<int>(hints->data(), hints->data() + hints->size())
+                                             : std::vector<int>{};
             ClosestPoints c;
             {
               py::gil_scoped_release nogil;
               c = s.closest(q, h, threads);
             }
-            py::array_t<int> f(static_cast<py::ssize_t>(c.faces.size()));
-            auto w = f.mutable_unchecked<1>();
-            for (std::size_t i = 0; i < c.faces.size(); ++i) w(static_cast<py::ssize_t>(i)) = c.faces[i];
-            return py::make_tuple(from_points(c.points), from_points(c.normals), f);
+            return py::make_tuple(from_points(c.points), from_points(c.normals),
+                                  py::array_t<int>(c.faces.size(), c.faces.data()));
           },
           py::arg("points"), py::arg("hints") = std::nullopt, py::arg("threads") = 0,
           "(closest points on the triangles, unit normals of their triangles, triangle indices); "
@@ -254,18 +249,14 @@ PYBIND11_MODULE(_core, mod) {
       "surface_patches",
       [](const F64& V, const I32& F, const I32& centres, std::size_t k) {
         const TriangleMesh m = to_mesh(V, F);
-        auto c = centres.unchecked<1>();
-        std::vector<int> cs(static_cast<std::size_t>(c.shape(0)));
-        for (std::size_t i = 0; i < cs.size(); ++i) cs[i] = c(static_cast<py::ssize_t>(i));
+        const std::vector<int> cs(centres.data(), centres.data() + centres.size());
         std::vector<std::vector<int>> rows;
         {
           py::gil_scoped_release nogil;
           rows = surface_patches(m, cs, k);
         }
         py::array_t<int> a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(k)});
-        auto w = a.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < rows.size(); ++i)
-          for (std::size_t j = 0; j < k; ++j) w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = rows[i][j];
+        for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), a.mutable_data() + i * k);
         return a;
       },
       py::arg("vertices"), py::arg("triangles"), py::arg("centres"), py::arg("k"),

@@ -54,24 +54,13 @@ std::vector<int> nearest_vertices(const std::vector<Eigen::Vector3d>& V, const s
   return out;
 }
 
-std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
-  std::vector<Triangle> tris;
-  tris.reserve(mesh.F.size());
-  for (const auto& f : mesh.F) tris.emplace_back(pt(mesh.V[f[0]]), pt(mesh.V[f[1]]), pt(mesh.V[f[2]]));
-  Tree tree(tris.begin(), tris.end());
-  tree.accelerate_distance_queries();
-  std::vector<Eigen::Vector3d> out(Q.size());
-  for (std::size_t k = 0; k < Q.size(); ++k) out[k] = eig(tree.closest_point(pt(Q[k])));
-  return out;
-}
-
 struct SurfaceQueries::Impl {
   std::vector<Triangle> tris;
   std::vector<Eigen::Vector3d> normals;
   Tree tree;
 };
 
-SurfaceQueries::SurfaceQueries(const TriangleMesh& mesh) : impl_(new Impl) {
+SurfaceQueries::SurfaceQueries(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->tris.reserve(mesh.F.size());
   for (const auto& f : mesh.F) {
     impl_->tris.emplace_back(pt(mesh.V[f[0]]), pt(mesh.V[f[1]]), pt(mesh.V[f[2]]));
@@ -86,9 +75,7 @@ SurfaceQueries::SurfaceQueries(const TriangleMesh& mesh) : impl_(new Impl) {
   impl_->tree.closest_point(pt(mesh.V[mesh.F[0][0]]));  // builds the search structure before it is shared
 }
 
-SurfaceQueries::~SurfaceQueries() { delete impl_; }
-
-std::size_t SurfaceQueries::faces() const { return impl_->tris.size(); }
+SurfaceQueries::~SurfaceQueries() = default;
 
 ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, const std::vector<int>& hints,
                                       unsigned threads) const {
@@ -125,6 +112,10 @@ ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, con
   }
   for (auto& th : pool) th.join();
   return out;
+}
+
+std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
+  return SurfaceQueries(mesh).closest(Q, {}, 1).points;
 }
 
 std::vector<Eigen::Vector3d> project_tangent(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {

@@ -16,6 +16,7 @@
 // nearest_vertices(V, Q) -> index of the vertex of V nearest to each Q[k] (k-d tree).
 // Inputs are #Q by 3 points; mesh a TriangleMesh (V, F). Thread-safe, no global state.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "meshseq/mesh.h"
@@ -36,11 +37,10 @@ class SurfaceQueries {
   SurfaceQueries& operator=(const SurfaceQueries&) = delete;
   ClosestPoints closest(const std::vector<Eigen::Vector3d>& Q, const std::vector<int>& hints = {},
                         unsigned threads = 0) const;
-  std::size_t faces() const;
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 std::vector<int> nearest_vertices(const std::vector<Eigen::Vector3d>& V, const std::vector<Eigen::Vector3d>& Q);
 

@@ -23,6 +23,9 @@ import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 from scipy.spatial import cKDTree
 
+# Iteration cap of the fine stage (every point, truncated E-step).
+FINE_ITER = 10
+
 
 @dataclass
 class CPDResult:
@@ -194,7 +197,7 @@ def _em(estep, Y, X, Phi, field, sigma2, lam, tol, iterations):
 
 def deformable_cpd(Y: np.ndarray, X: np.ndarray, *, beta: float = 2.0, lam: float = 2.0, w: float = 0.1,
                    tol: float = 1e-5, max_iter: int = 150, inducing: int = 300, coarse: int = 1000,
-                   neighbours: int = 12, fine_iter: int = 10, sigma2: float | None = None,
+                   neighbours: int = 12, fine_iter: int = FINE_ITER, sigma2: float | None = None,
                    y_weights: np.ndarray | None = None, x_weights: np.ndarray | None = None,
                    seed: int = 0) -> CPDResult:
     """Register Y (M, 3, moving) onto X (N, 3, fixed); see the module doc.

@@ -14,7 +14,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .. import _core
-from .cpd import deformable_cpd, vertex_areas
+from .cpd import FINE_ITER, deformable_cpd, vertex_areas
 from .patches import refine_patches
 
 PROJECTIONS = ("closest", "tangent")
@@ -137,7 +137,7 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     predicted_motion); the displacement returned is still P - V."""
     moving = V if start is None else V + start
     reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
-                         fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else 10, **options.cpd())
+                         fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
     C = reg.registered
     R = refine_patches(V, F, _core.project(Vn, Fn, C, "closest"), Vn, Fn, options.patch) if options.patch > 0 else C
     P = _core.project(Vn, Fn, R, options.projection)
