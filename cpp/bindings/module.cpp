@@ -10,6 +10,7 @@
 
 #include "meshseq/fit/horn.h"
 #include "meshseq/fit/stretch_fit.h"
+#include "meshseq/io/frame_cache.h"
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/matching/decimate.h"
 #include "meshseq/matching/projection.h"
@@ -244,6 +245,11 @@ PYBIND11_MODULE(_core, mod) {
           "(closest points on the triangles, unit normals of their triangles, triangle indices); "
           "hints: a triangle near each answer (a previous answer), where the search starts; the "
           "queries are shared among `threads` threads (0: one a core).");
+
+  mod.def("frame_copy_root", [] { return frame_copy_root().string(); },
+          "Where binary copies of frames go: the temporary folder, or ~/.cache when that is in memory.");
+  mod.def("default_copy_budget", &default_copy_budget,
+          "Bytes the frame copies may take: a quarter of the free space where they go.");
 
   mod.def(
       "surface_patches",

@@ -12,10 +12,7 @@ namespace meshseq {
 
 namespace fs = std::filesystem;
 
-namespace {
-// Where the copies go: the temporary folder, unless it lives in memory (tmpfs, as /tmp is on
-// some systems), where copies would cost the memory they are meant to save; then ~/.cache.
-fs::path copy_root() {
+fs::path frame_copy_root() {
   std::error_code ec;
   fs::path t = fs::temp_directory_path(ec);
   struct statfs info;
@@ -28,11 +25,10 @@ fs::path copy_root() {
   }
   return t;
 }
-}  // namespace
 
 std::size_t default_copy_budget() {
   std::error_code ec;
-  const fs::space_info s = fs::space(copy_root(), ec);
+  const fs::space_info s = fs::space(frame_copy_root(), ec);
   return ec ? 0 : static_cast<std::size_t>(s.available / 4);
 }
 
@@ -54,7 +50,7 @@ void FrameCache::copy(std::size_t k, const TriangleMesh& m) {
   std::error_code ec;
   if (dir_.empty()) {
     std::random_device rd;
-    const fs::path d = copy_root() / ("meshseq-frames-" + std::to_string(rd()) + std::to_string(rd()));
+    const fs::path d = frame_copy_root() / ("meshseq-frames-" + std::to_string(rd()) + std::to_string(rd()));
     if (ec || !fs::create_directory(d, ec) || ec) return;
     dir_ = d;
   }

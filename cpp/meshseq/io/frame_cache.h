@@ -21,6 +21,10 @@
 
 namespace meshseq {
 
+// Where the copies go: the temporary folder, unless it lives in memory (tmpfs, as /tmp is on
+// some systems), where copies would cost the memory they are meant to save; then ~/.cache.
+std::filesystem::path frame_copy_root();
+// A quarter of the free space there (0 when it cannot be read).
 std::size_t default_copy_budget();
 
 class FrameCache {

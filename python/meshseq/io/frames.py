@@ -7,7 +7,7 @@ A file is parsed once: its arrays are then copied, as .npy files, to a private t
 later reads load the copy. The whole-sequence stage reads every
 frame at each of its passes, and parsing OBJ text each time was most of the run; memory still
 holds only the frames in use (method notes: two frames at a time). The copies take at most
-`budget` bytes (default: a quarter of the free space of the temporary folder, as the C++
+`budget` bytes (default: a quarter of the free space where they go, as the C++
 FrameCache); frames past it are parsed again.
 """
 
@@ -51,38 +51,13 @@ def check_arrays(V: np.ndarray, F: np.ndarray, name: str) -> MeshArrays:
 
 def copy_root() -> str:
     """Where frame copies go: the temporary folder, unless it lives in memory (tmpfs), where
-    copies would cost the memory they are meant to save; then ~/.cache (as the C++ FrameCache)."""
-    import tempfile
-
-    tmp = tempfile.gettempdir()
-    try:
-        best, fstype = "", ""
-        with open("/proc/mounts") as f:
-            for line in f:
-                parts = line.split()
-                if len(parts) >= 3 and (tmp == parts[1] or tmp.startswith(parts[1].rstrip("/") + "/")) \
-                        and len(parts[1]) > len(best):
-                    best, fstype = parts[1], parts[2]
-    except OSError:
-        return tmp
-    if fstype == "tmpfs":
-        cache = os.path.join(os.path.expanduser("~"), ".cache")
-        try:
-            os.makedirs(cache, exist_ok=True)
-            return cache
-        except OSError:
-            return tmp
-    return tmp
+    copies would cost the memory they are meant to save; then ~/.cache (the C++ FrameCache's)."""
+    return _core.frame_copy_root()
 
 
 def default_copy_budget() -> int:
-    """A quarter of the free space where the copies go: the C++ default_copy_budget."""
-    import shutil
-
-    try:
-        return shutil.disk_usage(copy_root()).free // 4
-    except OSError:
-        return 0
+    """A quarter of the free space where the copies go (the C++ default_copy_budget)."""
+    return _core.default_copy_budget()
 
 
 class FrameSource:
