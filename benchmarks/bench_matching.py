@@ -10,7 +10,8 @@
 2. Whole sequences: the horse gallop with every frame decimated at random on its own to
    2600-4700 vertices (the paper's Fig. 8), matched and segmented: total wall time, and the
    adjusted Rand index of its frame-0 labels against the dynamic-mesh segmentation of the
-   undecimated horse carried to the same vertices; the camel and the gears: time, cluster
+   undecimated horse carried to the same vertices, for --decimations random decimations
+   (default 3) and their mean, as that figure swings with the decimation; the camel and the gears: time, cluster
    count, previews written to benchmarks/out/.
 Each measurement runs in its own process, so that peak memory is its own.
 """
@@ -22,6 +23,8 @@ import json
 import os
 import subprocess
 import sys
+
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -71,11 +74,11 @@ import glob, json, resource, sys, time, numpy as np
 import meshseq
 from meshseq import _core
 from meshseq.output.writer import save_segmentation
-name, pattern, out, decimate = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4] == "1"
+name, pattern, out, decimate = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
 files = sorted(glob.glob(pattern))
 t = time.perf_counter()
 if decimate:
-    rng = np.random.default_rng(7)
+    rng = np.random.default_rng(decimate)
     full = [_core.read_mesh(f) for f in files]
     frames, origs = [], []
     for V, F in full:
@@ -113,6 +116,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--skip-pycpd", action="store_true")
     ap.add_argument("--skip-sequences", action="store_true")
+    ap.add_argument("--decimations", type=int, default=3,
+                    help="decimated horse sequences (random seeds 7, 8, ...): its ARI swings with the decimation")
     args = ap.parse_args()
     horse = data_dir("horse-gallop")
     if horse is None:
@@ -141,12 +146,18 @@ def main():
         return
     out = os.path.join(HERE, "out")
     os.makedirs(out, exist_ok=True)
-    s = run(SEQUENCE, "horse", os.path.join(horse, "*.obj"), os.path.join(out, "horse-decimated"), 1)
-    print(f"horse gallop, every frame decimated to {s['vertices'][0]}-{s['vertices'][1]} vertices: matched and "
-          f"segmented in {s['time']:.1f} s wall ({s['time'] / (s['frames'] - 1):.2f} s a pair), peak RSS "
-          f"{s['rss']:.0f} MB, {s['clusters']} clusters (dynamic: {s['dynamic_clusters']}); ARI against the dynamic "
-          f"segmentation carried to the same vertices: frame 0 {s['ari_frame0']:.3f}, mean over frames "
-          f"{s['ari_mean']:.3f}; t_transf {s['t_transf']:.4f} of the diagonal; warnings {len(s['warnings'])}")
+    aris = []
+    for seed in range(7, 7 + args.decimations):
+        s = run(SEQUENCE, "horse", os.path.join(horse, "*.obj"), os.path.join(out, f"horse-decimated-{seed}"), seed)
+        aris.append((s["ari_frame0"], s["ari_mean"]))
+        print(f"horse gallop, every frame decimated to {s['vertices'][0]}-{s['vertices'][1]} vertices (seed {seed}): "
+              f"matched and segmented in {s['time']:.1f} s wall ({s['time'] / (s['frames'] - 1):.2f} s a pair), peak "
+              f"RSS {s['rss']:.0f} MB, {s['clusters']} clusters (dynamic: {s['dynamic_clusters']}); ARI against the "
+              f"dynamic segmentation carried to the same vertices: frame 0 {s['ari_frame0']:.3f}, mean over frames "
+              f"{s['ari_mean']:.3f}; t_transf {s['t_transf']:.4f} of the diagonal; warnings {len(s['warnings'])}")
+    if aris:
+        print(f"decimated horse over {len(aris)} decimations: ARI frame 0 {np.mean([a for a, _ in aris]):.3f}, "
+              f"mean over frames {np.mean([b for _, b in aris]):.3f}")
     for name, pattern in (("camel", "camel-gallop-decimated/*.off"), ("gears", "tvm-gears/*.obj")):
         d = data_dir(pattern.split("/")[0])
         if d is None:

@@ -243,9 +243,9 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
 
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
-    own (the first two seeds): parts as the truth (ARI 0.899 and 0.900 measured; the six
-    seeds of docs/matching.md average 0.901), every start frame exact within one, the part
-    that never moves static, the stretched part stretched."""
+    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.915 and
+    0.906 measured; seeds 0-5 of docs/matching.md average 0.913), every start frame exact
+    within one, the part that never moves static, the stretched part stretched."""
     scores = []
     for seed in (0, 1):
         seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
@@ -262,7 +262,7 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
         # (seed 0 kept one of 24 vertices, under the 102 of min_cluster, before).
         _, sizes = np.unique(result.labels[0], return_counts=True)
         assert sizes.min() >= result.parameters["min_cluster_vertices"], (seed, sizes)
-    assert min(scores) >= 0.85 and np.mean(scores) >= 0.88, scores
+    assert min(scores) >= 0.90, scores
 
 
 def test_unconstrained_sequence_with_cpd_labels_every_frame():

@@ -12,7 +12,10 @@ points R (CPD's, projected onto frame i+1's surface) and returns better register
    that the patch's own shape, not CPD's smooth field, decides where it lands;
 3. every vertex takes the motion of the patch that fits best (smallest mean squared distance
    of its points to the surface) among the patches that hold it; a vertex no patch holds
-   keeps R.
+   keeps R;
+4. ROUNDS - 1 more rounds of steps 2-3, each patch started from the Horn fit onto the last
+   round's points: these are sharp at joints where CPD's were blurred, so the patches that
+   straddle a joint or slide along a featureless surface start closer to the truth.
 
 Why: CPD's field is smooth at the scale of beta (about half the object), so its error is
 smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
@@ -44,6 +47,16 @@ THREADS = 0
 # Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
 # horse pair (0.336 / 0.337 %), 8 and 12 on the generated tubes (0.277 / 0.276 %).
 ICP_ITERATIONS = 8
+# Rounds of the refinement: round r + 1 starts every patch from the Horn fit of round r's
+# points instead of CPD's. CPD's field blurs the motion across joints and flattens a stretch, so
+# patches started from it keep part of that error in the directions the surface does not
+# constrain (sliding along the tube); round 1's points are sharp where the best patches are.
+# Measured on the generated tubes (benchmarks/bench_unconstrained.py, ARI per frame): 1 round
+# 0.900, 2 rounds 0.913, 3 rounds 0.913; the horse pair's error stays 0.295 %.
+ROUNDS = 2
+# Gauss-Newton iterations of a later round, started from round 1's motions: 1, 2, 4 and 8
+# give the same labels on the tubes (ARI 0.912-0.913); 2 keeps the horse pair under 1 s.
+REFIT_ITERATIONS = 2
 # Levenberg damping, relative to the patch's own normal matrix scale: directions the
 # surface does not constrain (sliding along a cylinder) stay where CPD left them.
 DAMPING = 1e-3
@@ -87,33 +100,22 @@ def patch_centres(V: np.ndarray, count: int) -> np.ndarray:
     return np.sort(first)
 
 
-def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
-                   size: float) -> np.ndarray:
-    """Registered points (n, 3) of frame i's vertices (V, F), refined from R (n, 3) by rigid
-    patches of size x n vertices fitted onto frame i+1's surface (Vn, Fn); see the module doc.
-    Returns R unchanged when size <= 0 or the frame is too small for patches."""
-    n = len(V)
-    k = min(n, int(round(size * n)))
-    if size <= 0 or k < 8:
-        return R
-    centre = patch_centres(V, max(1, (CENTRES_PER_PATCH * n) // k)).astype(np.int32)
-    members = _core.surface_patches(V, F, centre, k)                      # (c, k), -1 padded
-    c = len(centre)
-    cols = np.unique(np.linspace(0, k - 1, min(k, PATCH_POINTS)).astype(int))
-    patch = members[:, cols]
-    patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
-    P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
-    m = patch.shape[1]
-    rot, t = _horn(P, R[patch])                                           # t: where the centre goes
+def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rigid motions (rot (c, 3, 3), t (c, 3)) of the patches whose points, about their centres,
+    are P (c, m, 3), started from the Horn fit of P onto their targets T (c, m, 3) and refined by
+    `iterations` damped Gauss-Newton steps of point-to-plane ICP onto `surface`
+    (SurfaceQueries); also each patch's misfit (mean squared distance of its points to the
+    surface, c)."""
+    c, m = P.shape[:2]
+    rot, t = _horn(P, T)                                                  # t: where the centre goes
     scale = float(np.sqrt((P * P).sum(2).mean())) or 1.0
-    surface = _core.SurfaceQueries(Vn, Fn)
     hints = None
-    for it in range(ICP_ITERATIONS + 1):
+    for it in range(iterations + 1):
         Y = np.einsum("nij,nmj->nmi", rot, P) + t[:, None, :]
         C, N, hints = surface.closest(Y.reshape(-1, 3), hints, THREADS)    # each starts from its last answer
         C, N = C.reshape(c, m, 3), N.reshape(c, m, 3)
         d = ((Y - C) * N).sum(2)                                          # signed distances to the surface
-        if it == ICP_ITERATIONS:
+        if it == iterations:
             break
         J = np.concatenate([np.cross(Y - t[:, None, :], N), N], axis=2)   # d d / d (w, dt)
         H = np.einsum("nmi,nmj->nij", J, J)
@@ -122,17 +124,39 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
         x = np.linalg.solve(H, -np.einsum("nmi,nm->ni", J, d)[..., None])[..., 0]
         rot = _rotations(x[:, :3]) @ rot
         t = t + x[:, 3:]
-    misfit = (d * d).mean(1)
-    # Every vertex takes the best-fitting patch that holds it: patches written worst first,
-    # so that the best is written last.
-    order = np.argsort(-misfit, kind="stable")
-    owner = np.repeat(order, k)
-    held = members[order].ravel()
-    keep = held >= 0
-    best = np.full(n, -1)
-    best[held[keep]] = owner[keep]
-    out = R.copy()
-    ok = best >= 0                                                        # a vertex in no patch keeps R
-    b = best[ok]
-    out[ok] = np.einsum("nij,nj->ni", rot[b], V[ok] - V[centre][b]) + t[b]
+    return rot, t, (d * d).mean(1)
+
+
+def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
+                   size: float, rounds: int = ROUNDS) -> np.ndarray:
+    """Registered points (n, 3) of frame i's vertices (V, F), refined from R (n, 3) by `rounds`
+    rounds of rigid patches of size x n vertices fitted onto frame i+1's surface (Vn, Fn); see
+    the module doc. Returns R unchanged when size <= 0, rounds < 1 or the frame is too small
+    for patches."""
+    n = len(V)
+    k = min(n, int(round(size * n)))
+    if size <= 0 or rounds < 1 or k < 8:
+        return R
+    centre = patch_centres(V, max(1, (CENTRES_PER_PATCH * n) // k)).astype(np.int32)
+    members = _core.surface_patches(V, F, centre, k)                      # (c, k), -1 padded
+    cols = np.unique(np.linspace(0, k - 1, min(k, PATCH_POINTS)).astype(int))
+    patch = members[:, cols]
+    patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
+    P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
+    surface = _core.SurfaceQueries(Vn, Fn)
+    out = R
+    for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
+        rot, t, misfit = _fit(P, out[patch], surface, iterations)
+        # Every vertex takes the best-fitting patch that holds it: patches written worst
+        # first, so that the best is written last.
+        order = np.argsort(-misfit, kind="stable")
+        owner = np.repeat(order, k)
+        held = members[order].ravel()
+        keep = held >= 0
+        best = np.full(n, -1)
+        best[held[keep]] = owner[keep]
+        out = out.copy()
+        ok = best >= 0                                                    # a vertex in no patch keeps R
+        b = best[ok]
+        out[ok] = np.einsum("nij,nj->ni", rot[b], V[ok] - V[centre][b]) + t[b]
     return out
