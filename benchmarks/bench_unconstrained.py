@@ -8,7 +8,10 @@ the cluster count and the wall time (matching on both cores, then segmenting). S
 the same with `--patch 0` (CPD alone, as the paper).
 Needs no ../shared data.
 
-    python benchmarks/bench_unconstrained.py [--seeds 6] [--skip-plain]
+    python benchmarks/bench_unconstrained.py [--seeds 6] [--skip-plain] [--noise 0.001]
+
+--noise adds Gaussian noise of that fraction of the diagonal to every coordinate of the
+full-resolution sequence before it is decimated (the generator's noise).
 """
 
 from __future__ import annotations
@@ -40,11 +43,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--skip-plain", action="store_true", help="no --patch 0 run")
+    ap.add_argument("--noise", type=float, default=0.0, help="noise, a fraction of the diagonal")
     args = ap.parse_args()
     modes = [("patches", MatchOptions().patch)] + ([] if args.skip_plain else [("CPD alone", 0.0)])
     totals = {name: [] for name, _ in modes}
     for seed in range(args.seeds):
-        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
+        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=args.noise)
         for name, patch in modes:
             m = run(seq, patch)
             totals[name].append(m["ari"])
