@@ -244,7 +244,22 @@ PYBIND11_MODULE(_core, mod) {
           py::arg("points"), py::arg("hints") = std::nullopt, py::arg("threads") = 0,
           "(closest points on the triangles, unit normals of their triangles, triangle indices); "
           "hints: a triangle near each answer (a previous answer), where the search starts; the "
-          "queries are shared among `threads` threads (0: one a core).");
+          "queries are shared among `threads` threads (0: one a core).")
+      .def(
+          "phong",
+          [](const SurfaceQueries& s, const F64& P, const I32& faces) {
+            const auto p = to_points(P, "points");
+            const std::vector<int> f(faces.data(), faces.data() + faces.size());
+            std::vector<Eigen::Vector3d> out;
+            {
+              py::gil_scoped_release nogil;
+              out = s.phong(p, f);
+            }
+            return from_points(out);
+          },
+          py::arg("points"), py::arg("faces"),
+          "Points on triangles `faces` (closest()'s answers) moved onto the mesh's Phong "
+          "tessellation: the curved surface through its vertices and their tangent planes.");
 
   mod.def("frame_copy_root", [] { return frame_copy_root().string(); },
           "Where binary copies of frames go: the temporary folder, or ~/.cache when that is in memory.");

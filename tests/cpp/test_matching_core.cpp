@@ -46,6 +46,24 @@ TEST_CASE("Surface queries: the closest point, its triangle's normal, the same f
   for (std::size_t k = 0; k < Q.size(); ++k) CHECK((h.points[k] - c.points[k]).norm() < 1e-12);
 }
 
+TEST_CASE("Phong tessellation: planes and vertices stay, chords of a sphere move out", "[projection]") {
+  const SurfaceQueries flat(square());
+  const auto P = flat.phong({{0.25, 0.5, 0.0}, {0.9, 0.2, 0.0}}, {1, 0});
+  CHECK((P[0] - Eigen::Vector3d(0.25, 0.5, 0)).norm() < 1e-12);
+  CHECK((P[1] - Eigen::Vector3d(0.9, 0.2, 0)).norm() < 1e-12);
+  // The octahedron on the unit sphere: every vertex normal is the vertex's direction, so the
+  // centre (1, 1, 1) / 3 of face (x, y, z) lifts by sum_i 1/3 x 2/3 e_i to (5, 5, 5) / 9, at
+  // 0.962 from the centre instead of the flat 0.577; a vertex stays where it is.
+  TriangleMesh oct;
+  oct.V = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  oct.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  const SurfaceQueries s(oct);
+  const auto L = s.phong({Eigen::Vector3d(1, 1, 1) / 3.0, {1, 0, 0}}, {0, 0});
+  CHECK((L[0] - Eigen::Vector3d(5, 5, 5) / 9.0).norm() < 1e-12);
+  CHECK((L[1] - Eigen::Vector3d(1, 0, 0)).norm() < 1e-12);
+  CHECK_THROWS(s.phong({{0, 0, 0}}, {8}));
+}
+
 TEST_CASE("Surface patches follow the mesh, not the space around it", "[patches]") {
   // Two unit grids 0.1 apart in z: near in space, apart along the surface.
   TriangleMesh two = grid(4);

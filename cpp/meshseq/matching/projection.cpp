@@ -54,13 +54,30 @@ std::vector<int> nearest_vertices(const std::vector<Eigen::Vector3d>& V, const s
   return out;
 }
 
+std::vector<Eigen::Vector3d> vertex_normals(const TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3d> normal(mesh.V.size(), Eigen::Vector3d::Zero());
+  for (const auto& f : mesh.F) {
+    const Eigen::Vector3d n = (mesh.V[f[1]] - mesh.V[f[0]]).cross(mesh.V[f[2]] - mesh.V[f[0]]);  // 2 x area
+    for (int i : f) normal[i] += n;
+  }
+  for (auto& n : normal) {
+    const double len = n.norm();
+    n = len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+  }
+  return normal;
+}
+
 struct SurfaceQueries::Impl {
   std::vector<Triangle> tris;
   std::vector<Eigen::Vector3d> normals;
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> vertex_normals;
   Tree tree;
 };
 
 SurfaceQueries::SurfaceQueries(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  impl_->mesh = mesh;
+  impl_->vertex_normals = vertex_normals(mesh);
   impl_->tris.reserve(mesh.F.size());
   for (const auto& f : mesh.F) {
     impl_->tris.emplace_back(pt(mesh.V[f[0]]), pt(mesh.V[f[1]]), pt(mesh.V[f[2]]));
@@ -114,27 +131,48 @@ ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, con
   return out;
 }
 
+std::vector<Eigen::Vector3d> SurfaceQueries::phong(const std::vector<Eigen::Vector3d>& P,
+                                                   const std::vector<int>& faces) const {
+  if (faces.size() != P.size()) throw std::invalid_argument("phong: one triangle per point");
+  const auto& V = impl_->mesh.V;
+  const auto& N = impl_->vertex_normals;
+  std::vector<Eigen::Vector3d> out(P.size());
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    const int f = faces[k];
+    if (f < 0 || static_cast<std::size_t>(f) >= impl_->mesh.F.size())
+      throw std::invalid_argument("phong: a triangle index out of range");
+    const auto& t = impl_->mesh.F[static_cast<std::size_t>(f)];
+    const Eigen::Vector3d e0 = V[t[1]] - V[t[0]], e1 = V[t[2]] - V[t[0]], w = P[k] - V[t[0]];
+    const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
+    const double den = d00 * d11 - d01 * d01;
+    if (!(den > 0.0)) {  // a degenerate triangle: no plane to lift from
+      out[k] = P[k];
+      continue;
+    }
+    const double b1 = (d11 * w.dot(e0) - d01 * w.dot(e1)) / den, b2 = (d00 * w.dot(e1) - d01 * w.dot(e0)) / den;
+    const double b[3] = {1.0 - b1 - b2, b1, b2};
+    Eigen::Vector3d lifted = P[k];
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d& n = N[t[i]];
+      lifted -= b[i] * n.dot(P[k] - V[t[i]]) * n;  // b_i (pi_i(p) - p)
+    }
+    out[k] = lifted;
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3d> project_closest(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
   return SurfaceQueries(mesh).closest(Q, {}, 1).points;
 }
 
 std::vector<Eigen::Vector3d> project_tangent(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Q) {
-  std::vector<Eigen::Vector3d> normal(mesh.V.size(), Eigen::Vector3d::Zero());
-  for (const auto& f : mesh.F) {
-    const Eigen::Vector3d n = (mesh.V[f[1]] - mesh.V[f[0]]).cross(mesh.V[f[2]] - mesh.V[f[0]]);  // 2 x area
-    for (int i : f) normal[i] += n;
-  }
+  const std::vector<Eigen::Vector3d> normal = vertex_normals(mesh);
   const std::vector<int> near = nearest_vertices(mesh.V, Q);
   std::vector<Eigen::Vector3d> out(Q.size());
   for (std::size_t k = 0; k < Q.size(); ++k) {
     const Eigen::Vector3d& b = mesh.V[near[k]];
-    const double len = normal[near[k]].norm();
-    if (!(len > 0.0)) {
-      out[k] = b;
-      continue;
-    }
-    const Eigen::Vector3d n = normal[near[k]] / len;
-    out[k] = Q[k] - n * n.dot(Q[k] - b);
+    const Eigen::Vector3d& n = normal[near[k]];
+    out[k] = n.isZero() ? b : Eigen::Vector3d(Q[k] - n * n.dot(Q[k] - b));
   }
   return out;
 }

@@ -8,11 +8,15 @@ points R (CPD's, projected onto frame i+1's surface) and returns better register
    (meshseq._core.surface_patches, Dijkstra over the edges); at most PATCH_POINTS of them,
    evenly spread in distance, do the fitting;
 2. the patch moves as one rigid body: started from the Horn fit of its points V -> R, the
-   motion is refined by point-to-plane ICP (Gauss-Newton) onto frame i+1's triangles, so
-   that the patch's own shape, not CPD's smooth field, decides where it lands;
+   motion is refined by point-to-plane ICP (Gauss-Newton) onto frame i+1's surface, so that
+   the patch's own shape, not CPD's smooth field, decides where it lands. The surface is the
+   Phong tessellation of frame i+1's triangles (SurfaceQueries.phong): frame i's vertices lie
+   on the true surface, and against flat triangles, which are chords of it, a patch slides
+   and turns to take up their sag;
 3. every vertex takes the motion of the patch that fits best (smallest mean squared distance
-   of its points to the surface) among the patches that hold it; a vertex no patch holds
-   keeps R;
+   of its points to the surface) among the patches that hold it, a patch that leaves a
+   motion unconstrained (a plane, which fits whatever its turn about its normal) only where
+   no other holds it; a vertex no patch holds keeps R;
 4. ROUNDS - 1 more rounds of steps 2-3, each patch started from the Horn fit onto the last
    round's points: these are sharp at joints where CPD's were blurred, so the patches that
    straddle a joint or slide along a featureless surface start closer to the truth.
@@ -57,6 +61,13 @@ ROUNDS = 2
 # Gauss-Newton iterations of a later round, started from round 1's motions: 1, 2, 4 and 8
 # give the same labels on the tubes (ARI 0.912-0.913); 2 keeps the horse pair under 1 s.
 REFIT_ITERATIONS = 2
+# A patch whose normal matrix (rotations in units of the patch's radius) has its smallest
+# eigenvalue under DEGENERATE x its largest leaves a motion free: a plane (a gear's flat face
+# turning in itself), an exact cylinder or sphere. Its misfit says nothing of that motion, so
+# it loses to every patch that constrains all six. Measured: the planar patches of the gears
+# 1e-9 to 2e-8; every other patch of the gears, the tubes and the decimated horse 2.5e-4 and
+# more. The limit sits in that gap.
+DEGENERATE = 1e-6
 # Levenberg damping, relative to the patch's own normal matrix scale: directions the
 # surface does not constrain (sliding along a cylinder) stay where CPD left them.
 DAMPING = 1e-3
@@ -100,12 +111,14 @@ def patch_centres(V: np.ndarray, count: int) -> np.ndarray:
     return np.sort(first)
 
 
-def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Rigid motions (rot (c, 3, 3), t (c, 3)) of the patches whose points, about their centres,
     are P (c, m, 3), started from the Horn fit of P onto their targets T (c, m, 3) and refined by
-    `iterations` damped Gauss-Newton steps of point-to-plane ICP onto `surface`
-    (SurfaceQueries); also each patch's misfit (mean squared distance of its points to the
-    surface, c)."""
+    `iterations` damped Gauss-Newton steps of point-to-plane ICP onto the Phong tessellation of
+    `surface` (SurfaceQueries); also each patch's misfit (mean squared distance of its points to
+    the surface, c) and conditioning (smallest over largest eigenvalue of its normal matrix,
+    rotations in units of the patch's radius, c)."""
     c, m = P.shape[:2]
     rot, t = _horn(P, T)                                                  # t: where the centre goes
     scale = float(np.sqrt((P * P).sum(2).mean())) or 1.0
@@ -113,18 +126,21 @@ def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int) -> tuple[np.nda
     for it in range(iterations + 1):
         Y = np.einsum("nij,nmj->nmi", rot, P) + t[:, None, :]
         C, N, hints = surface.closest(Y.reshape(-1, 3), hints, THREADS)    # each starts from its last answer
+        C = surface.phong(C, hints)                                       # onto the curved surface
         C, N = C.reshape(c, m, 3), N.reshape(c, m, 3)
         d = ((Y - C) * N).sum(2)                                          # signed distances to the surface
-        if it == iterations:
-            break
         J = np.concatenate([np.cross(Y - t[:, None, :], N), N], axis=2)   # d d / d (w, dt)
         H = np.einsum("nmi,nmj->nij", J, J)
+        if it == iterations:
+            break
         H[:, :3, :3] += DAMPING * m * scale * scale * np.eye(3)
         H[:, 3:, 3:] += DAMPING * m * np.eye(3)
         x = np.linalg.solve(H, -np.einsum("nmi,nm->ni", J, d)[..., None])[..., 0]
         rot = _rotations(x[:, :3]) @ rot
         t = t + x[:, 3:]
-    return rot, t, (d * d).mean(1)
+    unit = np.r_[np.full(3, 1.0 / scale), np.ones(3)]
+    lam = np.linalg.eigvalsh(H * unit[None, :, None] * unit[None, None, :])
+    return rot, t, (d * d).mean(1), lam[:, 0] / np.maximum(lam[:, -1], 1e-300)
 
 
 def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
@@ -146,10 +162,10 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     surface = _core.SurfaceQueries(Vn, Fn)
     out = R
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
-        rot, t, misfit = _fit(P, out[patch], surface, iterations)
+        rot, t, misfit, cond = _fit(P, out[patch], surface, iterations)
         # Every vertex takes the best-fitting patch that holds it: patches written worst
-        # first, so that the best is written last.
-        order = np.argsort(-misfit, kind="stable")
+        # first (the degenerate ones before all others), so that the best is written last.
+        order = np.lexsort((-misfit, cond >= DEGENERATE))
         owner = np.repeat(order, k)
         held = members[order].ravel()
         keep = held >= 0
