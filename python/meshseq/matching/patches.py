@@ -111,18 +111,18 @@ def patch_centres(V: np.ndarray, count: int) -> np.ndarray:
     return np.sort(first)
 
 
-def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int
-         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int, hints=None
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Rigid motions (rot (c, 3, 3), t (c, 3)) of the patches whose points, about their centres,
     are P (c, m, 3), started from the Horn fit of P onto their targets T (c, m, 3) and refined by
     `iterations` damped Gauss-Newton steps of point-to-plane ICP onto the Phong tessellation of
     `surface` (SurfaceQueries); also each patch's misfit (mean squared distance of its points to
     the surface, c) and conditioning (smallest over largest eigenvalue of its normal matrix,
-    rotations in units of the patch's radius, c)."""
+    rotations in units of the patch's radius, c), and the triangles of the last closest points
+    (the hints of a later call on the same points; `hints` are this call's first)."""
     c, m = P.shape[:2]
     rot, t = _horn(P, T)                                                  # t: where the centre goes
     scale = float(np.sqrt((P * P).sum(2).mean())) or 1.0
-    hints = None
     for it in range(iterations + 1):
         Y = np.einsum("nij,nmj->nmi", rot, P) + t[:, None, :]
         C, N, hints = surface.closest(Y.reshape(-1, 3), hints, THREADS)    # each starts from its last answer
@@ -140,7 +140,7 @@ def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int
         t = t + x[:, 3:]
     unit = np.r_[np.full(3, 1.0 / scale), np.ones(3)]
     lam = np.linalg.eigvalsh(H * unit[None, :, None] * unit[None, None, :])
-    return rot, t, (d * d).mean(1), lam[:, 0] / np.maximum(lam[:, -1], 1e-300)
+    return rot, t, (d * d).mean(1), lam[:, 0] / np.maximum(lam[:, -1], 1e-300), hints
 
 
 def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
@@ -160,9 +160,9 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
     P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
     surface = _core.SurfaceQueries(Vn, Fn)
-    out = R
+    out, hints = R, None
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
-        rot, t, misfit, cond = _fit(P, out[patch], surface, iterations)
+        rot, t, misfit, cond, hints = _fit(P, out[patch], surface, iterations, hints)
         # Every vertex takes the best-fitting patch that holds it: patches written worst
         # first (the degenerate ones before all others), so that the best is written last.
         order = np.lexsort((-misfit, cond >= DEGENERATE))
