@@ -62,6 +62,14 @@ TEST_CASE("Phong tessellation: planes and vertices stay, chords of a sphere move
   CHECK((L[0] - Eigen::Vector3d(5, 5, 5) / 9.0).norm() < 1e-12);
   CHECK((L[1] - Eigen::Vector3d(1, 0, 0)).norm() < 1e-12);
   CHECK_THROWS(s.phong({{0, 0, 0}}, {8}));
+  // A mesh without triangles: every query answers itself, face -1, and stays there.
+  TriangleMesh none;
+  none.V = {{0, 0, 0}};
+  const SurfaceQueries empty(none);
+  const ClosestPoints c = empty.closest({{0.1, 0.2, 0.3}});
+  CHECK(c.faces[0] == -1);
+  CHECK(c.points[0] == Eigen::Vector3d(0.1, 0.2, 0.3));
+  CHECK(empty.phong(c.points, c.faces)[0] == Eigen::Vector3d(0.1, 0.2, 0.3));
 }
 
 TEST_CASE("Surface patches follow the mesh, not the space around it", "[patches]") {

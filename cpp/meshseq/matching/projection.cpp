@@ -96,7 +96,8 @@ SurfaceQueries::~SurfaceQueries() = default;
 
 ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, const std::vector<int>& hints,
                                       unsigned threads) const {
-  ClosestPoints out{std::vector<Eigen::Vector3d>(Q.size()), std::vector<Eigen::Vector3d>(Q.size()),
+  // Without triangles every query answers itself, with a zero normal and face -1.
+  ClosestPoints out{Q, std::vector<Eigen::Vector3d>(Q.size(), Eigen::Vector3d::Zero()),
                     std::vector<int>(Q.size(), -1)};
   if (impl_->tris.empty() || Q.empty()) return out;
   if (!hints.empty() && hints.size() != Q.size()) throw std::invalid_argument("closest: one hint per point");
@@ -139,7 +140,11 @@ std::vector<Eigen::Vector3d> SurfaceQueries::phong(const std::vector<Eigen::Vect
   std::vector<Eigen::Vector3d> out(P.size());
   for (std::size_t k = 0; k < P.size(); ++k) {
     const int f = faces[k];
-    if (f < 0 || static_cast<std::size_t>(f) >= impl_->mesh.F.size())
+    if (f < 0) {  // no triangle (closest() on a mesh without any): the point stays
+      out[k] = P[k];
+      continue;
+    }
+    if (static_cast<std::size_t>(f) >= impl_->mesh.F.size())
       throw std::invalid_argument("phong: a triangle index out of range");
     const auto& t = impl_->mesh.F[static_cast<std::size_t>(f)];
     const Eigen::Vector3d e0 = V[t[1]] - V[t[0]], e1 = V[t[2]] - V[t[0]], w = P[k] - V[t[0]];

@@ -12,7 +12,8 @@
 //   not empty, gives for every query a triangle near its answer (the answer of a previous,
 //   nearby query), which the search starts from. The queries are shared among `threads`
 //   threads (0: one a core). For ICP, which needs the point and the plane it lies in and
-//   asks again from nearby points at every iteration.
+//   asks again from nearby points at every iteration. On a mesh without triangles every query
+//   answers itself, with a zero normal and face -1.
 //   phong(P, faces) -> points: P[k], a point on triangle faces[k] (a closest() answer), moved
 //   onto the Phong tessellation of the mesh (Boubekeur & Alexa, SIGGRAPH Asia 2008):
 //   sum_i b_i pi_i(P[k]), b the barycentric coordinates of P[k] in its triangle and pi_i the
@@ -20,7 +21,9 @@
 //   project_tangent's). A curved surface through the vertices: on a smooth surface the flat
 //   triangles are chords, inside it on a convex part, and ICP against them draws a patch
 //   whose points lie on the true surface towards the chords. Vertices and planar regions stay
-//   where they are. A vertex with no normal (isolated, degenerate) projects nowhere (pi_i = id).
+//   where they are. A vertex with no normal (isolated, degenerate) projects nowhere (pi_i = id);
+//   a point with face -1 (closest() on a mesh with no triangle) stays; a face index past the
+//   last triangle throws std::invalid_argument.
 // vertex_normals(mesh) -> unit normal of every vertex: the sum of its triangles' normals
 //   weighted by their areas, normalised (zero for a vertex on no triangle of non-zero area).
 // nearest_vertices(V, Q) -> index of the vertex of V nearest to each Q[k] (k-d tree).
