@@ -19,7 +19,8 @@ points R (CPD's, projected onto frame i+1's surface) and returns better register
    no other holds it; a vertex no patch holds keeps R;
 4. ROUNDS - 1 more rounds of steps 2-3, each patch started from the Horn fit onto the last
    round's points: these are sharp at joints where CPD's were blurred, so the patches that
-   straddle a joint or slide along a featureless surface start closer to the truth.
+   straddle a joint or slide along a featureless surface start closer to the truth. The
+   queries of a round start from the triangles the round before ended on.
 
 Why: CPD's field is smooth at the scale of beta (about half the object), so its error is
 smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
