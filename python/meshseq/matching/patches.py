@@ -50,7 +50,10 @@ CENTRES_PER_PATCH = 24
 # Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
 THREADS = 0
 # Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
-# horse pair (0.336 / 0.337 %), 8 and 12 on the generated tubes (0.277 / 0.276 %).
+# horse pair (0.336 / 0.337 %), 8 and 12 on the generated tubes (0.277 / 0.276 %). With the
+# Phong tessellation and two rounds, 5 lower the horse pair's error (0.300 -> 0.269 %) and
+# save 0.04 s, but two of the twelve tube seeds fall to ARI 0.755 and 0.724 (mean 0.924 ->
+# 0.893): 8 stay.
 ICP_ITERATIONS = 8
 # Rounds of the refinement: round r + 1 starts every patch from the Horn fit of round r's
 # points instead of CPD's. CPD's field blurs the motion across joints and flattens a stretch, so
