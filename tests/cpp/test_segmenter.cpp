@@ -86,6 +86,36 @@ TEST_CASE("A uniformly stretched strip is labelled stretched, a translated one r
   }
 }
 
+TEST_CASE("A part moving apart is cut even when the average residual of its cluster hides it", "[segmenter]") {
+  // A strip translating as one; at step 1 its last 5 columns (15 of 123 vertices) move 0.3
+  // further. The rigid fit of the whole strip then errs by 0.062 on average, under t_transf =
+  // 0.1 (the cluster holds, E_T average), and by 0.17-0.19 on those 15: a connected region
+  // over t_transf of at least min_cluster (13 vertices). It is cut off as a child cluster made
+  // at step 1; the strip's cluster keeps the rest, its id and its birth at step 0.
+  const TriangleMesh m = strip(40, 2);
+  Params p = params();
+  p.t_transf = 0.1;
+  p.error = ErrorType::average;
+  p.min_cluster = 0.1;
+  Segmenter seg(m, p);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 2; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    if (step == 1)
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
+    seg.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto labels = seg.labels();
+  const int far = labels[m.V.size() - 1], near = labels[0];
+  REQUIRE(far != near);
+  CHECK(seg.clusters()[near].first_frame == 0);
+  CHECK(seg.clusters()[far].first_frame == 1);
+  CHECK(seg.clusters()[far].parent == near);
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(labels[v] == (m.V[v].x() >= 36.0 ? far : near));
+}
+
 TEST_CASE("Steps of the wrong length are refused", "[segmenter]") {
   const TriangleMesh m = strip(2, 2);
   Segmenter seg(m, params());

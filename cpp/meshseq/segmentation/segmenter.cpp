@@ -111,12 +111,70 @@ std::vector<std::vector<int>> Segmenter::neighbour_slots(const std::vector<int>&
   return nb;
 }
 
+// The members of `c` in connected regions of at least min_cluster vertices that the cluster's
+// rigid fit at this step leaves more than t_transf off: a part moving apart, which the average
+// residual of a large cluster hides (E_T average). Empty for other kinds and error types.
+std::vector<int> Segmenter::moving_region(const Live& c, const StepPoints& P) const {
+  std::vector<int> region;
+  if (c.kind != ClusterKind::rigid || p_.error != ErrorType::average) return region;
+  const std::size_t min_size = std::max<std::size_t>(1, p_.min_cluster_vertices(adj_.size()));
+  const Motion m = fit_rigid(sums_of(c.members, P));
+  std::vector<char> over(adj_.size(), 0);  // 1: off, not yet visited; 2: visited
+  std::size_t count = 0;
+  for (int v : c.members)
+    if ((m.apply(P.X[v]) - P.Y[v]).norm() > p_.t_transf) {
+      over[v] = 1;
+      ++count;
+    }
+  if (count < min_size) return region;
+  std::vector<int> component;
+  for (int s : c.members) {
+    if (over[s] != 1) continue;
+    over[s] = 2;
+    component.assign(1, s);
+    for (std::size_t k = 0; k < component.size(); ++k)
+      for (int u : adj_.neighbours(component[k]))
+        if (over[u] == 1) {
+          over[u] = 2;
+          component.push_back(u);
+        }
+    if (component.size() >= min_size) region.insert(region.end(), component.begin(), component.end());
+  }
+  return region;
+}
+
 void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
   std::vector<Live> next;
+  const std::size_t min_size = p_.min_cluster_vertices(adj_.size());
   for (auto& c : live_) {
     if (holds(c, P)) {
+      // A part moving apart inside a cluster that holds on average is cut from it: the
+      // cluster keeps the rest, its id and its birth, and the part is decomposed into new
+      // clusters, children of it (docs/method.md, "Parts that the average hides").
+      std::vector<int> region = moving_region(c, P);
+      std::vector<int> rest;
+      if (!region.empty()) {
+        std::vector<char> in(adj_.size(), 0);
+        for (int v : region) in[v] = 1;
+        for (int v : c.members)
+          if (!in[v]) rest.push_back(v);
+      }
+      if (region.empty() || rest.size() < std::max<std::size_t>(1, min_size)) {
+        next.push_back(std::move(c));
+        touched.push_back(0);
+        continue;
+      }
+      const int id = c.id;
+      const Motion motion = c.motion;
+      std::vector<Piece> pieces = decompose(adj_, region, P, p_);
+      c.members = std::move(rest);
       next.push_back(std::move(c));
-      touched.push_back(0);
+      touched.push_back(1);
+      for (auto& piece : pieces) {
+        const int child = new_record(piece.kind, id, piece.members.size());
+        next.push_back(Live{child, piece.kind, std::move(piece.members), motion});
+        touched.push_back(1);
+      }
       continue;
     }
     ClusterKind kind;
@@ -134,7 +192,6 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
     // previous motion explains best (for a rigid cluster: E_T under it; matching error can
     // push every piece over t_transf, and the piece whose motion went on is still the
     // closest); then the largest (its kind change recorded).
-    const std::size_t min_size = p_.min_cluster_vertices(adj_.size());
     int keep = -1, keep_rank = -1;
     double keep_score = 0.0;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
