@@ -49,7 +49,8 @@ void Segmenter::end_record(int id) {
   else r.last_frame = step_ - 1;
 }
 
-bool Segmenter::holds(const Live& c, const StepPoints& P) const {
+// rigid_fit, when given, receives a rigid cluster's fit at this step (moving_region's input).
+bool Segmenter::holds(const Live& c, const StepPoints& P, Motion* rigid_fit) const {
   switch (c.kind) {
     case ClusterKind::static_:
       for (int v : c.members)
@@ -59,6 +60,7 @@ bool Segmenter::holds(const Live& c, const StepPoints& P) const {
       return is_stretched(c.members, sums_of(c.members, P), P, p_, p_.error);
     case ClusterKind::rigid: {
       const Motion m = fit_rigid(sums_of(c.members, P));
+      if (rigid_fit) *rigid_fit = m;
       return residual_stats(m, c.members, P.X, P.Y).error(p_.error) <= p_.t_transf;
     }
   }
@@ -111,14 +113,13 @@ std::vector<std::vector<int>> Segmenter::neighbour_slots(const std::vector<int>&
   return nb;
 }
 
-// The members of `c` in connected regions of at least min_cluster vertices that the cluster's
-// rigid fit at this step leaves more than t_transf off: a part moving apart, which the average
-// residual of a large cluster hides (E_T average). Empty for other kinds and error types.
-std::vector<int> Segmenter::moving_region(const Live& c, const StepPoints& P) const {
+// The members of `c` in connected regions of at least min_cluster vertices that its rigid fit
+// at this step, m (holds()'s), leaves more than t_transf off: a part moving apart, which the
+// average residual of a large cluster hides (E_T average). Empty for other kinds and error types.
+std::vector<int> Segmenter::moving_region(const Live& c, const Motion& m, const StepPoints& P) const {
   std::vector<int> region;
   if (c.kind != ClusterKind::rigid || p_.error != ErrorType::average) return region;
   const std::size_t min_size = std::max<std::size_t>(1, p_.min_cluster_vertices(adj_.size()));
-  const Motion m = fit_rigid(sums_of(c.members, P));
   std::vector<char> over(adj_.size(), 0);  // 1: off, not yet visited; 2: visited
   std::size_t count = 0;
   for (int v : c.members)
@@ -147,11 +148,12 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
   std::vector<Live> next;
   const std::size_t min_size = p_.min_cluster_vertices(adj_.size());
   for (auto& c : live_) {
-    if (holds(c, P)) {
+    Motion fit;
+    if (holds(c, P, &fit)) {
       // A part moving apart inside a cluster that holds on average is cut from it: the
       // cluster keeps the rest, its id and its birth, and the part is decomposed into new
       // clusters, children of it (docs/method.md, "Parts that the average hides").
-      std::vector<int> region = moving_region(c, P);
+      std::vector<int> region = moving_region(c, fit, P);
       std::vector<int> rest;
       if (!region.empty()) {
         std::vector<char> in(adj_.size(), 0);

@@ -109,8 +109,8 @@ class Segmenter {
     std::vector<int> members;
     Motion motion;  // at the latest step, centred coordinates
   };
-  bool holds(const Live& c, const StepPoints& P) const;
-  std::vector<int> moving_region(const Live& c, const StepPoints& P) const;
+  bool holds(const Live& c, const StepPoints& P, Motion* rigid_fit = nullptr) const;
+  std::vector<int> moving_region(const Live& c, const Motion& m, const StepPoints& P) const;
   bool whole_kind(const Live& c, const StepPoints& P, ClusterKind& kind) const;
   int new_record(ClusterKind kind, int parent, std::size_t size);
   void end_record(int id);
