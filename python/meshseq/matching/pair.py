@@ -139,8 +139,13 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
                          fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
     C = reg.registered
-    R = refine_patches(V, F, _core.project(Vn, Fn, C, "closest"), Vn, Fn, options.patch) if options.patch > 0 else C
-    P = _core.project(Vn, Fn, R, options.projection)
+    # One AABB tree over frame i+1 serves the patches and the closest-point projections.
+    surface = _core.SurfaceQueries(Vn, Fn)
+    if options.patch > 0:
+        R = refine_patches(V, F, surface.closest(C)[0], Vn, Fn, options.patch, surface=surface)
+    else:
+        R = C
+    P = surface.closest(R)[0] if options.projection == "closest" else _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
     _, nearest = tree.query(R)
     edge = median_edge(Vn, Fn)

@@ -148,11 +148,11 @@ def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int, hints=None
 
 
 def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
-                   size: float, rounds: int = ROUNDS) -> np.ndarray:
+                   size: float, rounds: int = ROUNDS, surface=None) -> np.ndarray:
     """Registered points (n, 3) of frame i's vertices (V, F), refined from R (n, 3) by `rounds`
     rounds of rigid patches of size x n vertices fitted onto frame i+1's surface (Vn, Fn); see
-    the module doc. Returns R unchanged when size <= 0, rounds < 1 or the frame is too small
-    for patches."""
+    the module doc. surface: a SurfaceQueries of (Vn, Fn) already built (None: built here).
+    Returns R unchanged when size <= 0, rounds < 1 or the frame is too small for patches."""
     n = len(V)
     k = min(n, int(round(size * n)))
     if size <= 0 or rounds < 1 or k < 8:
@@ -163,7 +163,7 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     patch = members[:, cols]
     patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
     P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
-    surface = _core.SurfaceQueries(Vn, Fn)
+    surface = surface or _core.SurfaceQueries(Vn, Fn)
     out, hints = R, None
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
         rot, t, misfit, cond, hints = _fit(P, out[patch], surface, iterations, hints)
