@@ -11,7 +11,7 @@
    2600-4700 vertices (the paper's Fig. 8), matched and segmented: total wall time, and the
    adjusted Rand index of its frame-0 labels against the dynamic-mesh segmentation of the
    undecimated horse carried to the same vertices, for --decimations random decimations
-   (default 3) and their mean, as that figure swings with the decimation; the camel and the gears: time, cluster
+   (default 6) and their mean, as that figure swings with the decimation; the camel and the gears: time, cluster
    count, previews written to benchmarks/out/.
 Each measurement runs in its own process, so that peak memory is its own.
 """
@@ -116,7 +116,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--skip-pycpd", action="store_true")
     ap.add_argument("--skip-sequences", action="store_true")
-    ap.add_argument("--decimations", type=int, default=3,
+    ap.add_argument("--decimations", type=int, default=6,
                     help="decimated horse sequences (random seeds 7, 8, ...): its ARI swings with the decimation")
     args = ap.parse_args()
     horse = data_dir("horse-gallop")

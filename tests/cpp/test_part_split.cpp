@@ -3,6 +3,7 @@
 // strip labelled by its true parts is left alone.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -159,6 +160,44 @@ TEST_CASE("On the steps of a registered sequence the piece between is found from
   for (std::size_t v = 0; v < m.V.size(); ++v) {
     const double x = m.V[v].x();
     CHECK(s.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
+  }
+}
+
+TEST_CASE("On the steps of a registered sequence one step apart is one pair's error, two are a part", "[split]") {
+  // The strip's steps translate by 0.1 along z; the middle 5 <= x <= 9 slides along y by 0.05
+  // more (over t_transf 0.03) at the steps listed only: at one step, what one pair's
+  // registration error can do; at two, a part moving apart.
+  const TriangleMesh m = test::grid(14, 2);
+  const std::vector<int> labels = sliding_middle_labels(m);
+  const auto run = [&](const std::vector<int>& apart) {
+    PartSplit s(Adjacency(m.V.size(), m.F), labels,
+                {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, m.V, 3, 3, 0.03);
+    bool more = true;
+    for (int pass = 0; more && pass < 20; ++pass) {
+      for (int f = 0; f < 6; ++f) {
+        std::vector<Eigen::Vector3d> A = m.V, B = m.V;
+        for (std::size_t v = 0; v < A.size(); ++v) {
+          A[v].z() += 0.1 * f;
+          B[v].z() += 0.1 * (f + 1);
+          const double x = m.V[v].x();
+          if (x >= 5 && x <= 9 && std::count(apart.begin(), apart.end(), f)) B[v].y() += 0.05;
+        }
+        s.add_pair(A, B);
+      }
+      more = s.end_pass();
+    }
+    return s;
+  };
+  const PartSplit once = run({3});
+  CHECK_FALSE(once.split());
+  CHECK(once.labels() == labels);
+  const PartSplit twice = run({2, 4});
+  REQUIRE(twice.split());
+  CHECK(twice.split()->piece == 3);
+  CHECK(twice.split()->first_frame == 2);  // the first step that set it apart
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(twice.labels()[v] == (x >= 5 && x <= 9 ? 3 : x < 5 ? 0 : labels[v]));
   }
 }
 

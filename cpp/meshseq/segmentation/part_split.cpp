@@ -35,6 +35,7 @@ void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) { add(frame0_,
 
 void PartSplit::add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B) {
   if (A.size() != frame0_.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
+  steps_ = true;
   add(CentredPoints(A), B);
 }
 
@@ -256,16 +257,20 @@ bool PartSplit::end_pass() {
   return more;
 }
 
+// How many frames (steps) must see the piece apart: one since frame 0, kStepsApart step by step.
+int PartSplit::frames_apart() const { return steps_ ? kStepsApart : 1; }
+
 // The gain of a candidate's best sides, or -infinity when they do not qualify: every side of
 // min_size, and the piece's motion apart from the others' by more than the tolerance at some
-// frame (below it the split fits noise, and the steps were right not to cut).
+// frame, or at kStepsApart steps (below it the split fits noise, or one pair's error, and the
+// steps were right not to cut).
 double PartSplit::gain_of(const Candidate& c) const {
   if (c.best.empty()) return -std::numeric_limits<double>::infinity();
   for (int j = 0; j < c.sides(); ++j)
     if (static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
       return -std::numeric_limits<double>::infinity();
-  if (c.best_diff.empty() || *std::max_element(c.best_diff.begin(), c.best_diff.end()) <= t_transf_)
-    return -std::numeric_limits<double>::infinity();
+  const auto apart = std::count_if(c.best_diff.begin(), c.best_diff.end(), [&](double x) { return x > t_transf_; });
+  if (apart < frames_apart()) return -std::numeric_limits<double>::infinity();
   return upper_bound(c) - c.split_sse;
 }
 

@@ -33,6 +33,11 @@
 // of min_size vertices around the vertex the cluster explains worst; a piece between two
 // clusters from the band of rings around their common boundary, grown to min_size. Then
 // split() is the best candidate if it pays (labels() then holds it applied).
+// add_pair(A, B) instead of add_frame compares each step's motion, A -> B (a registered
+// sequence, whose tracked positions drift): each pair is registered on its own, so one step's
+// difference over t_transf can be that pair's error alone, while a part that moves apart does
+// it at more than one step. There the piece's motion must differ by more than t_transf at two
+// steps at least (kStepsApart), and first_frame is the first of them.
 #pragma once
 #include <map>
 #include <optional>
@@ -64,6 +69,7 @@ class PartSplit {
            const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
            int max_passes = 10, double noise_per_pair = 0.0);
   static constexpr double kNoiseMargin = 1.25;
+  static constexpr int kStepsApart = 2;
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   void add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B);
   bool end_pass();
@@ -92,6 +98,7 @@ class PartSplit {
   double upper_bound(const Candidate& c) const;
   bool rigid_within_noise(const Candidate& c) const;
   bool could_never_pay(const Candidate& c) const;
+  int frames_apart() const;
   double noise_budget(const Candidate& c) const;
   void price_merges(const std::set<std::pair<int, int>>& pairs);
   void decide();
@@ -108,6 +115,7 @@ class PartSplit {
   std::size_t frames_ = 0;  // frames (or steps) of a pass
   int pass_ = 0;
   std::size_t frame_ = 0;
+  bool steps_ = false;  // add_pair: every step's motion, not the motion since frame 0
   std::vector<std::map<int, FitSums>> sums_;  // pass 0: per frame, per cluster
   std::map<int, double> sse_;                 // pass 0: per cluster, over the sequence
   std::vector<double> residual_;              // pass 0: per vertex, under its cluster's motion
