@@ -11,7 +11,7 @@ import pytest
 from meshseq import _core, synthetic
 from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, flipped_area, match_pair, predicted_motion
-from meshseq.matching.patches import refine_patches
+from meshseq.matching.patches import local_fit, nearest_points, refine_patches
 from meshseq.matching.sequence import RegistrationWarning
 from meshseq.matching.store import MatchDir
 
@@ -58,6 +58,20 @@ def test_patches_take_a_smooth_error_out_of_a_registration(surfaces):
     after = np.linalg.norm(refined - truth, axis=1).mean() / diag
     assert before > 0.005 and after <= 0.5 * before, (before, after)
     assert refine_patches(A, FA, R, X, FB, 0.0) is R  # patch 0: CPD alone
+
+
+def test_a_patch_is_judged_at_a_vertex_by_its_points_nearest_it():
+    """Points at x = 0, 1, 2, 3 of one patch, with squared residuals 1, 2, 4, 8: its members at
+    x = 0.1, 1.6 and 2.9 are judged by the two points nearest each ({0, 1}, {1, 2}, {2, 3}),
+    their mean 1.5, 3 and 6; asking for all the points gives their mean, 3.75, everywhere."""
+    P = np.array([[[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]]])
+    M = np.array([[[0.1, 0, 0], [1.6, 0.2, 0], [2.9, 0, 0.1]]])
+    r2 = np.array([[1.0, 2, 4, 8]])
+    near = nearest_points(M, P, 2)
+    assert near.shape == (1, 3, 2) and near.dtype == np.uint8
+    assert [sorted(n) for n in near[0].tolist()] == [[0, 1], [1, 2], [2, 3]]
+    np.testing.assert_allclose(local_fit(r2, near), [[1.5, 3.0, 6.0]])
+    np.testing.assert_allclose(local_fit(r2, nearest_points(M, P, 4)), [[3.75, 3.75, 3.75]])
 
 
 def test_a_plane_turning_in_itself_takes_the_motion_of_patches_that_see_the_turn():

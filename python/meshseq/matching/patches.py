@@ -13,10 +13,11 @@ points R (CPD's, projected onto frame i+1's surface) and returns better register
    Phong tessellation of frame i+1's triangles (SurfaceQueries.phong): frame i's vertices lie
    on the true surface, and against flat triangles, which are chords of it, a patch slides
    and turns to take up their sag;
-3. every vertex takes the motion of the patch that fits best (smallest mean squared distance
-   of its points to the surface) among the patches that hold it, a patch that leaves a
-   motion unconstrained (a plane, which fits whatever its turn about its normal) only where
-   no other holds it; a vertex no patch holds keeps R;
+3. every vertex takes the motion of the patch that fits best where the vertex is (smallest
+   mean squared distance to the surface of the LOCAL_POINTS of its points nearest the vertex)
+   among the patches that hold it, a patch that leaves a motion unconstrained (a plane, which
+   fits whatever its turn about its normal) only where no other holds it; a vertex no patch
+   holds keeps R;
 4. ROUNDS - 1 more rounds of steps 2-3, each patch started from the Horn fit onto the last
    round's points: these are sharp at joints where CPD's were blurred, so the patches that
    straddle a joint or slide along a featureless surface start closer to the truth. The
@@ -26,8 +27,8 @@ Why: CPD's field is smooth at the scale of beta (about half the object), so its 
 smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
 point-to-plane fitting of a patch against the exact surface does not depend on how either
 frame is sampled. Step 3 keeps the motion sharp at joints: a vertex next to a joint takes
-a patch lying on its own side (one straddling the joint fits worse), as edge-preserving
-filters do. Patches grow along the mesh so that one never jumps across a gap to another part
+a patch lying on its own side (one straddling the joint fits worse on the vertex's side), as
+edge-preserving filters do. Patches grow along the mesh so that one never jumps across a gap to another part
 (two legs side by side). The patch size defaults to the segmentation's smallest part
 (min_cluster, 3 % of the vertices, docs/matching.md): the finest motion the output can
 resolve. A featureless patch (a plane, a cylinder) leaves ICP free to slide along it; the
@@ -47,6 +48,16 @@ PATCH_POINTS = 32
 # Patch centres a patch's area holds (CENTRES_PER_PATCH x n / k centres for patches of k
 # vertices): every vertex lies in the patches of about that many centres.
 CENTRES_PER_PATCH = 24
+# Points of a patch that judge its fit at one of its vertices: the half of its PATCH_POINTS
+# nearest that vertex. A patch straddling a joint can fit well on average, its few points
+# across the joint hardly counting, while it misplaces exactly the vertices there; judged by
+# the points near each vertex, it loses them to a patch on their own side. Measured against
+# the patch's mean over all its points (CPD matching; docs/matching.md): the decimated horse's
+# steps 0.288 -> 0.279 % mean error, 1.88 -> 1.79 % at the 99th percentile; noisy tubes
+# 0.626 -> 0.581 % mean; ARI per frame on generated tubes, 24 default seeds 0.9233 -> 0.9246,
+# 12 of other shapes 0.894 -> 0.901. A quarter of the points (8) or a radius of 0.7 or 1 x
+# the patch's RMS radius did worse on the default tubes (ARI 0.921, 0.911, 0.906).
+LOCAL_POINTS = PATCH_POINTS // 2
 # Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
 THREADS = 0
 # Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
@@ -120,31 +131,57 @@ def _fit(P: np.ndarray, T: np.ndarray, surface, iterations: int, hints=None
     """Rigid motions (rot (c, 3, 3), t (c, 3)) of the patches whose points, about their centres,
     are P (c, m, 3), started from the Horn fit of P onto their targets T (c, m, 3) and refined by
     `iterations` damped Gauss-Newton steps of point-to-plane ICP onto the Phong tessellation of
-    `surface` (SurfaceQueries); also each patch's misfit (mean squared distance of its points to
-    the surface, c) and conditioning (smallest over largest eigenvalue of its normal matrix,
-    rotations in units of the patch's radius, c), and the triangles of the last closest points
-    (the hints of a later call on the same points; `hints` are this call's first)."""
+    `surface` (SurfaceQueries); also the squared distance of every point to the surface at the
+    end (c, m), each patch's conditioning (smallest over largest eigenvalue of its normal
+    matrix, rotations in units of the patch's radius, c), and the triangles of the last closest
+    points (the hints of a later call on the same points; `hints` are this call's first)."""
     c, m = P.shape[:2]
     rot, t = _horn(P, T)                                                  # t: where the centre goes
     scale = float(np.sqrt((P * P).sum(2).mean())) or 1.0
     for it in range(iterations + 1):
-        Y = np.einsum("nij,nmj->nmi", rot, P) + t[:, None, :]
+        Y = np.matmul(P, rot.transpose(0, 2, 1)) + t[:, None, :]
         C, N, hints = surface.closest(Y.reshape(-1, 3), hints, THREADS)    # each starts from its last answer
         C = surface.phong(C, hints)                                       # onto the curved surface
         C, N = C.reshape(c, m, 3), N.reshape(c, m, 3)
         d = ((Y - C) * N).sum(2)                                          # signed distances to the surface
         J = np.concatenate([np.cross(Y - t[:, None, :], N), N], axis=2)   # d d / d (w, dt)
-        H = np.einsum("nmi,nmj->nij", J, J)
+        Jt = J.transpose(0, 2, 1)
+        H = np.matmul(Jt, J)
         if it == iterations:
             break
         H[:, :3, :3] += DAMPING * m * scale * scale * np.eye(3)
         H[:, 3:, 3:] += DAMPING * m * np.eye(3)
-        x = np.linalg.solve(H, -np.einsum("nmi,nm->ni", J, d)[..., None])[..., 0]
+        x = np.linalg.solve(H, -np.matmul(Jt, d[..., None]))[..., 0]
         rot = _rotations(x[:, :3]) @ rot
         t = t + x[:, 3:]
     unit = np.r_[np.full(3, 1.0 / scale), np.ones(3)]
     lam = np.linalg.eigvalsh(H * unit[None, :, None] * unit[None, None, :])
-    return rot, t, (d * d).mean(1), lam[:, 0] / np.maximum(lam[:, -1], 1e-300), hints
+    return rot, t, d * d, lam[:, 0] / np.maximum(lam[:, -1], 1e-300), hints
+
+
+def nearest_points(M: np.ndarray, P: np.ndarray, count: int, chunk: int = 64) -> np.ndarray:
+    """For every member M[p, j] (c, k, 3) of patch p, the indices (c, k, count), uint8, of the
+    `count` of the patch's points P[p] (c, m <= 256, 3) nearest it, in no order. Patches are
+    taken `chunk` at a time, so that the distances never take more than chunk x k x m floats."""
+    c, k, m = M.shape[0], M.shape[1], P.shape[1]
+    count = min(count, m)
+    out = np.empty((c, k, count), dtype=np.uint8)
+    for a in range(0, c, chunk):
+        Ms, Ps = M[a:a + chunk].astype(np.float32), P[a:a + chunk].astype(np.float32)
+        d2 = (Ps * Ps).sum(2)[:, None, :] - 2.0 * np.matmul(Ms, Ps.transpose(0, 2, 1))  # + |M|^2: same order
+        out[a:a + chunk] = np.argpartition(d2, count - 1, axis=2)[:, :, :count] if count < m else np.arange(m)
+    return out
+
+
+def local_fit(r2: np.ndarray, near: np.ndarray, chunk: int = 64) -> np.ndarray:
+    """(c, k): the mean of the squared residuals r2 (c, m) of each patch's points over the
+    points near (c, k, count) of each of its members (nearest_points)."""
+    c, k = near.shape[:2]
+    out = np.empty((c, k), dtype=np.float32)
+    r = r2.astype(np.float32)
+    for a in range(0, c, chunk):
+        out[a:a + chunk] = np.take_along_axis(r[a:a + chunk, None, :], near[a:a + chunk].astype(np.intp), axis=2).mean(2)
+    return out
 
 
 def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
@@ -163,18 +200,20 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     patch = members[:, cols]
     patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
     P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
+    held = members >= 0
+    owner, slot = np.nonzero(held)                                        # every (patch, member) pair
+    vertex = members[owner, slot]
+    near = nearest_points(V[np.where(held, members, centre[:, None])] - V[centre][:, None, :], P, LOCAL_POINTS)
     surface = surface or _core.SurfaceQueries(Vn, Fn)
     out, hints = R, None
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
-        rot, t, misfit, cond, hints = _fit(P, out[patch], surface, iterations, hints)
-        # Every vertex takes the best-fitting patch that holds it: patches written worst
-        # first (the degenerate ones before all others), so that the best is written last.
-        order = np.lexsort((-misfit, cond >= DEGENERATE))
-        owner = np.repeat(order, k)
-        held = members[order].ravel()
-        keep = held >= 0
+        rot, t, r2, cond, hints = _fit(P, out[patch], surface, iterations, hints)
+        local = local_fit(r2, near)[owner, slot]                          # each pair's fit near its vertex
+        # Every vertex takes the patch that fits best where it is: pairs written worst first
+        # (the degenerate patches before all others), so that the best is written last.
+        order = np.lexsort((-local, cond[owner] >= DEGENERATE))
         best = np.full(n, -1)
-        best[held[keep]] = owner[keep]
+        best[vertex[order]] = owner[order]
         out = out.copy()
         ok = best >= 0                                                    # a vertex in no patch keeps R
         b = best[ok]
