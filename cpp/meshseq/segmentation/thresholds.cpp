@@ -66,17 +66,22 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
     Sample s;
     s.noise = nb.size() ? (D[v] - mean / static_cast<double>(nb.size())).norm() : 0.0;
     s.motion = D[v].norm();
-    // Rigid fit of the 2-ring, relative to v to keep the sums well conditioned.
+    // Rigid fit of the 2-ring, relative to v to keep the sums well conditioned; its largest
+    // residual. The buffers are reused: allocating them for every ring at every step took a
+    // third of the pass (horse gallop: 0.18 -> 0.12 s, the same thresholds).
     FitSums S;
-    Points x, y;
+    std::vector<Eigen::Vector3d>& x = ring_x_;
+    std::vector<Eigen::Vector3d>& y = ring_y_;
+    x.clear();
+    y.clear();
     for (int u : rings_[k]) {
       x.push_back(X[u] - X[v]);
       y.push_back(X[u] - X[v] + D[u]);
       S.add(x.back(), y.back());
     }
-    std::vector<int> idx(x.size());
-    for (std::size_t j = 0; j < idx.size(); ++j) idx[j] = static_cast<int>(j);
-    s.ring_max = residual_stats(fit_rigid(S), idx, x, y).max;
+    const Motion m = fit_rigid(S);
+    s.ring_max = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) s.ring_max = std::max(s.ring_max, (m.apply(x[j]) - y[j]).norm());
     s.temporal = registered_ && !previous_.empty() ? (D[v] - previous_[k]).norm() : -1.0;
     // Reservoir sampling keeps the pool bounded however long the sequence.
     ++seen_;

@@ -89,6 +89,7 @@ class ThresholdEstimator {
   std::size_t cap_;
   std::size_t seen_ = 0;
   std::mt19937_64 rng_{12345};
+  std::vector<Eigen::Vector3d> ring_x_, ring_y_;  // add_step's 2-ring, kept to reuse its storage
 };
 
 }  // namespace meshseq
