@@ -37,6 +37,43 @@ TEST_CASE("Horn recovers a known rotation and translation to 1e-9", "[horn]") {
   }
 }
 
+TEST_CASE("Horn's rotation of noisy, thin and flat sets is the least-squares one", "[horn]") {
+  // Whatever path finds the quaternion (the characteristic polynomial when the largest
+  // eigenvalue stands apart, the iterative solver otherwise), no rotation near the answer
+  // fits better: small turns about each axis only raise the squared error.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<Eigen::Vector3d> X(3 + trial % 20);
+    for (auto& x : X) {
+      x = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      if (trial % 3 == 1) x.z() *= 1e-3;               // nearly flat
+      if (trial % 3 == 2) x.y() = 0.5 * x.x(), x.z() = 1e-4 * u(rng);  // nearly a line
+    }
+    const Eigen::Matrix3d R = rotation(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    FitSums S;
+    std::vector<Eigen::Vector3d> Y;
+    for (const auto& x : X) {
+      Y.push_back(R * x + Eigen::Vector3d(1, 2, 3) + 0.05 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      S.add(x, Y.back());
+    }
+    const Motion m = fit_rigid(S);
+    REQUIRE(valid_rotation(m.R));
+    const auto sse = [&](const Eigen::Matrix3d& Q) {
+      const Eigen::Vector3d b = S.mean_y() - Q * S.mean_x();
+      double e = 0.0;
+      for (std::size_t k = 0; k < X.size(); ++k) e += (Q * X[k] + b - Y[k]).squaredNorm();
+      return e;
+    };
+    const double best = sse(m.R);
+    for (int axis = 0; axis < 3; ++axis)
+      for (double a : {-1e-4, 1e-4}) {
+        const Eigen::Matrix3d Q = rotation(a, Eigen::Vector3d::Unit(axis)) * m.R;
+        CHECK(sse(Q) >= best - 1e-12 * (1.0 + best));
+      }
+  }
+}
+
 TEST_CASE("Horn's rotation of a half turn is found", "[horn]") {
   std::vector<Eigen::Vector3d> X = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {-1, 2, 0.5}};
   const Eigen::Matrix3d R = rotation(M_PI, Eigen::Vector3d(0, 0, 1));

@@ -168,10 +168,21 @@ void PartSplit::start_candidates(const std::set<std::pair<int, int>>& pairs) {
 bool PartSplit::reassign(Candidate& c) {
   const int K = c.sides();
   std::vector<char> side(c.members.size());
+  // The piece (side 1) must earn each vertex: where another side explains it as well, up to
+  // rounding (1e-9 of the error, or 1e-12 of the squared extent a frame: a part that moves
+  // exactly rigidly leaves ~1e-30), the vertex stays out of it, and ties do not follow the
+  // last bits of the fits.
+  double extent2 = 0.0;
+  for (const auto& x : frame0_.points) extent2 += x.squaredNorm();
+  extent2 /= std::max<std::size_t>(1, frame0_.points.size());
+  const double floor = 1e-12 * extent2 * static_cast<double>(std::max<std::size_t>(1, frames_));
   auto best_side = [&](std::size_t k, int except) {
     int best = -1;
     for (int j = 0; j < K; ++j)
       if (j != except && (best < 0 || c.r[j][k] < c.r[best][k])) best = j;
+    if (best == 1)
+      for (int j = 0; j < K; ++j)
+        if (j != 1 && j != except && c.r[j][k] <= c.r[1][k] * (1.0 + 1e-9) + floor) return static_cast<char>(j);
     return static_cast<char>(best);
   };
   for (std::size_t k = 0; k < side.size(); ++k) side[k] = best_side(k, -1);
