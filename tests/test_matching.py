@@ -282,11 +282,11 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
 
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
-    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.907 and
-    0.932 measured; seeds 0-11 of docs/matching.md average 0.925, lowest 0.907), every start
+    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.934 and
+    0.922 measured; seeds 0-11 of docs/matching.md average 0.9246, lowest 0.895), every start
     frame exact within one, the part that never moves static, no rigid part stretched. The
     stretched part's kind is not asserted: on a registered sequence it comes out stretched only
-    when the steps cut it into slices that a stretch merge joins (7 of those 12 seeds, seed 1
+    when the steps cut it into slices that a stretch merge joins (9 of those 12 seeds, both
     here), else it stays one rigid cluster (docs/matching.md, "Kinds")."""
     scores = []
     for seed in (0, 1):

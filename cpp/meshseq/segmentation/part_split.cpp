@@ -29,6 +29,8 @@ PartSplit::PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int
       noise_per_pair_(noise_per_pair) {
   residual_.assign(frame0_.points.size(), 0.0);
   for (int l : labels_) kind_of_.emplace(l, ClusterKind::rigid);
+  for (const auto& x : frame0_.points) extent2_ += x.squaredNorm();
+  extent2_ /= static_cast<double>(std::max<std::size_t>(1, frame0_.points.size()));
 }
 
 void PartSplit::add_frame(const std::vector<Eigen::Vector3d>& Xf) { add(frame0_, Xf); }
@@ -172,10 +174,7 @@ bool PartSplit::reassign(Candidate& c) {
   // rounding (1e-9 of the error, or 1e-12 of the squared extent a frame: a part that moves
   // exactly rigidly leaves ~1e-30), the vertex stays out of it, and ties do not follow the
   // last bits of the fits.
-  double extent2 = 0.0;
-  for (const auto& x : frame0_.points) extent2 += x.squaredNorm();
-  extent2 /= std::max<std::size_t>(1, frame0_.points.size());
-  const double floor = 1e-12 * extent2 * static_cast<double>(std::max<std::size_t>(1, frames_));
+  const double floor = 1e-12 * extent2_ * static_cast<double>(std::max<std::size_t>(1, frames_));
   auto best_side = [&](std::size_t k, int except) {
     int best = -1;
     for (int j = 0; j < K; ++j)

@@ -107,6 +107,7 @@ class PartSplit {
   std::vector<int> labels_;
   std::map<int, ClusterKind> kind_of_;
   CentredPoints frame0_;  // frame-0 positions, the reference of every fit
+  double extent2_ = 0.0;  // their mean squared distance from their centroid (reassign's rounding floor)
   int next_id_;
   std::size_t min_size_;
   double t_transf_;

@@ -65,7 +65,7 @@ def _estep_dense(X, T, sigma2, w, a, pi):
     posterior is pi_m G_mn s_n, s_n = a_n / (sum_m pi_m G_mn + c), so the sums it needs come
     out of products with G, never a scaled copy of it: the column sums pi G, then
     P1 = pi * (G s), PX = pi * (G (s X)) in one product with [s X, s] (measured, 1000 x 1000
-    points: 1.9 ms against 4.3 ms for scaling P in place and summing it).
+    points: 3.3 ms an E-step against 6.4 ms for scaling P in place and summing it).
     """
     M, N = len(T), len(X)
     k = 1.0 / (2.0 * sigma2)

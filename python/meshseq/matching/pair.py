@@ -139,8 +139,9 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
                          fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
     C = reg.registered
-    # One AABB tree over frame i+1 serves the patches and the closest-point projections.
-    surface = _core.SurfaceQueries(Vn, Fn)
+    # One AABB tree over frame i+1 serves the patches and the closest-point projections (none
+    # is built for CPD alone projected onto tangent planes).
+    surface = _core.SurfaceQueries(Vn, Fn) if options.patch > 0 or options.projection == "closest" else None
     if options.patch > 0:
         R = refine_patches(V, F, surface.closest(C)[0], Vn, Fn, options.patch, surface=surface)
     else:

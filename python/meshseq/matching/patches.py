@@ -204,7 +204,8 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     owner, slot = np.nonzero(held)                                        # every (patch, member) pair
     vertex = members[owner, slot]
     near = nearest_points(V[np.where(held, members, centre[:, None])] - V[centre][:, None, :], P, LOCAL_POINTS)
-    surface = surface or _core.SurfaceQueries(Vn, Fn)
+    if surface is None:
+        surface = _core.SurfaceQueries(Vn, Fn)
     out, hints = R, None
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
         rot, t, r2, cond, hints = _fit(P, out[patch], surface, iterations, hints)
