@@ -74,6 +74,22 @@ def test_a_patch_is_judged_at_a_vertex_by_its_points_nearest_it():
     np.testing.assert_allclose(local_fit(r2, nearest_points(M, P, 4)), [[3.75, 3.75, 3.75]])
 
 
+def test_under_noise_a_vertex_takes_the_mean_of_the_patches_that_fit_as_well_as_the_best():
+    """A generated tube that does not move between two frames, with noise of 0.1 % of the
+    diagonal on both: every patch's fit rolls or slides a little its own way, so the one that
+    fits best near a vertex carries its whole error (measured: 0.51 % of the diagonal from the
+    truth), the mean of those that fit as well a part of it (0.27 %)."""
+    noisy = synthetic.articulated_tube(frames=3, vertices=3000, noise=0.001, seed=0)
+    clean = synthetic.articulated_tube(frames=3, vertices=3000, seed=0)
+    (V, F), (W, FW) = noisy.frames[1], noisy.frames[2]
+    diag = float(np.linalg.norm(np.ptp(V, axis=0)))
+    start = _core.SurfaceQueries(W, FW).closest(V)[0]
+    out = refine_patches(V, F, start, W, FW, 0.03)
+    truth = V + clean.frames[2][0] - clean.frames[1][0]           # the noise of V carried along
+    error = float(np.linalg.norm(out - truth, axis=1).mean()) / diag
+    assert error < 0.004, error
+
+
 def test_a_plane_turning_in_itself_takes_the_motion_of_patches_that_see_the_turn():
     """A square tray (a flat floor, walls at 56 degrees) turned by 4 degrees about its axis, the
     registration starting from no motion: a patch on the floor fits whatever its turn, so the

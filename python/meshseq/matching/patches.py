@@ -13,10 +13,11 @@ points R (CPD's, projected onto frame i+1's surface) and returns better register
    Phong tessellation of frame i+1's triangles (SurfaceQueries.phong): frame i's vertices lie
    on the true surface, and against flat triangles, which are chords of it, a patch slides
    and turns to take up their sag;
-3. every vertex takes the motion of the patch that fits best where the vertex is (smallest
-   mean squared distance to the surface of the LOCAL_POINTS of its points nearest the vertex)
-   among the patches that hold it, a patch that leaves a motion unconstrained (a plane, which
-   fits whatever its turn about its normal) only where no other holds it; a vertex no patch
+3. every vertex takes the mean of the positions given it by the patches that fit about as
+   well as the best where the vertex is (mean squared distance to the surface of the
+   LOCAL_POINTS of a patch's points nearest the vertex, within ACCEPT x the best of the
+   patches that hold it), a patch that leaves a motion unconstrained (a plane, which fits
+   whatever its turn about its normal) only where no other holds it; a vertex no patch
    holds keeps R;
 4. ROUNDS - 1 more rounds of steps 2-3, each patch started from the Horn fit onto the last
    round's points: these are sharp at joints where CPD's were blurred, so the patches that
@@ -27,13 +28,17 @@ Why: CPD's field is smooth at the scale of beta (about half the object), so its 
 smooth too and blurs the motion across joints; a patch inside one part moves rigidly, and
 point-to-plane fitting of a patch against the exact surface does not depend on how either
 frame is sampled. Step 3 keeps the motion sharp at joints: a vertex next to a joint takes
-a patch lying on its own side (one straddling the joint fits worse on the vertex's side), as
-edge-preserving filters do. Patches grow along the mesh so that one never jumps across a gap to another part
-(two legs side by side). The patch size defaults to the segmentation's smallest part
-(min_cluster, 3 % of the vertices, docs/matching.md): the finest motion the output can
-resolve. A featureless patch (a plane, a cylinder) leaves ICP free to slide along it; the
-damping then keeps it where CPD put it. A surface that shears strongly inside a patch is not
-rigid there, and CPD alone does better (docs/matching.md).
+patches lying on its own side (one straddling the joint fits worse on the vertex's side), as
+edge-preserving filters do. It takes the mean of all that fit it about as well as the best,
+not the best alone: each patch's fit has an error of its own (under noise mostly a roll or a
+slide along the surface that its points hardly constrain), and the best fit near a vertex is
+as likely as any to carry it, whereas a mean of several patches cancels part of it. Patches
+grow along the mesh so that one never jumps across a gap to another part (two legs side by
+side). The patch size defaults to the segmentation's smallest part (min_cluster, 3 % of the
+vertices, docs/matching.md): the finest motion the output can resolve. A featureless patch
+(a plane, a cylinder) leaves ICP free to slide along it; the damping then keeps it where CPD
+put it. A surface that shears strongly inside a patch is not rigid there, and CPD alone does
+better (docs/matching.md).
 """
 
 from __future__ import annotations
@@ -58,6 +63,18 @@ CENTRES_PER_PATCH = 24
 # 12 of other shapes 0.894 -> 0.901. A quarter of the points (8) or a radius of 0.7 or 1 x
 # the patch's RMS radius did worse on the default tubes (ARI 0.921, 0.911, 0.906).
 LOCAL_POINTS = PATCH_POINTS // 2
+# A vertex takes the mean of the patches whose misfit near it is within ACCEPT x the best:
+# the 99th percentile of the ratio of two means of LOCAL_POINTS squared Gaussian residuals
+# (F distribution, 16 and 16 degrees of freedom), that is patches that fit as well as the
+# best up to the chance of which residuals they happen to have. Noise gives every patch an
+# error of its own in the directions its surface hardly constrains (a noisy static tube:
+# CPD's points 0.026 % of the diagonal from the truth, every best patch 0.51 %), and taking
+# only the best one keeps that error whole. Measured against the best one alone (steps
+# against the truth, docs/matching.md): horse pair 0.244 -> 0.205 % mean, 3.8 -> 2.8 % max;
+# generated tubes 0.109 -> 0.102 % clean, 0.557 -> 0.428 % with noise of 0.1 %; the noisy
+# static tube 0.51 -> 0.27 %. The 95th percentile (2.33) did about as well clean and worse
+# with noise (0.440 %), all patches alike (no limit) worse clean (0.162 %).
+ACCEPT = 3.372
 # Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
 THREADS = 0
 # Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
@@ -210,13 +227,21 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
         rot, t, r2, cond, hints = _fit(P, out[patch], surface, iterations, hints)
         local = local_fit(r2, near)[owner, slot]                          # each pair's fit near its vertex
-        # Every vertex takes the patch that fits best where it is: pairs written worst first
-        # (the degenerate patches before all others), so that the best is written last.
-        order = np.lexsort((-local, cond[owner] >= DEGENERATE))
-        best = np.full(n, -1)
-        best[vertex[order]] = owner[order]
+        # Every vertex takes the mean of the positions that the patches fitting about as well
+        # as the best near it give it (step 3); a degenerate patch counts only where no other
+        # holds the vertex.
+        full = cond[owner] >= DEGENERATE
+        has_full = np.zeros(n, dtype=bool)
+        has_full[vertex[full]] = True
+        judged = full | ~has_full[vertex]
+        best = np.full(n, np.inf)
+        np.minimum.at(best, vertex[judged], local[judged])
+        take = judged & (local <= ACCEPT * best[vertex])
+        o, v = owner[take], vertex[take]
+        moved = np.einsum("nij,nj->ni", rot[o], V[v] - V[centre][o]) + t[o]
+        count = np.bincount(v, minlength=n)
+        ok = count > 0                                                    # a vertex in no patch keeps R
         out = out.copy()
-        ok = best >= 0                                                    # a vertex in no patch keeps R
-        b = best[ok]
-        out[ok] = np.einsum("nij,nj->ni", rot[b], V[ok] - V[centre][b]) + t[b]
+        for axis in range(3):
+            out[ok, axis] = np.bincount(v, moved[:, axis], minlength=n)[ok] / count[ok]
     return out
