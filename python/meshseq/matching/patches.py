@@ -70,7 +70,7 @@ LOCAL_POINTS = PATCH_POINTS // 2
 # error of its own in the directions its surface hardly constrains (a noisy static tube:
 # CPD's points 0.026 % of the diagonal from the truth, every best patch 0.51 %), and taking
 # only the best one keeps that error whole. Measured against the best one alone (steps
-# against the truth, docs/matching.md): horse pair 0.244 -> 0.205 % mean, 3.8 -> 2.8 % max;
+# against the truth, docs/matching.md): horse pair 0.244 -> 0.207 % mean, 3.8 -> 2.8 % max;
 # generated tubes 0.109 -> 0.102 % clean, 0.557 -> 0.428 % with noise of 0.1 %; the noisy
 # static tube 0.51 -> 0.27 %. The 95th percentile (2.33) did about as well clean and worse
 # with noise (0.440 %), all patches alike (no limit) worse clean (0.162 %).
@@ -216,14 +216,15 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
     cols = np.unique(np.linspace(0, k - 1, min(k, PATCH_POINTS)).astype(int))
     patch = members[:, cols]
     patch = np.where(patch < 0, centre[:, None], patch)                    # a small component
-    P = V[patch] - V[centre][:, None, :]                                  # (c, m, 3), about each centre
+    at = V[centre]                                                        # (c, 3) the centres
+    P = V[patch] - at[:, None, :]                                         # (c, m, 3), about each centre
     held = members >= 0
     owner, slot = np.nonzero(held)                                        # every (patch, member) pair
     vertex = members[owner, slot]
-    near = nearest_points(V[np.where(held, members, centre[:, None])] - V[centre][:, None, :], P, LOCAL_POINTS)
+    near = nearest_points(V[np.where(held, members, centre[:, None])] - at[:, None, :], P, LOCAL_POINTS)
     if surface is None:
         surface = _core.SurfaceQueries(Vn, Fn)
-    out, hints = R, None
+    out, hints = R.copy(), None                                         # a vertex in no patch keeps R
     for iterations in (ICP_ITERATIONS,) + (REFIT_ITERATIONS,) * (rounds - 1):
         rot, t, r2, cond, hints = _fit(P, out[patch], surface, iterations, hints)
         local = local_fit(r2, near)[owner, slot]                          # each pair's fit near its vertex
@@ -238,10 +239,9 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
         np.minimum.at(best, vertex[judged], local[judged])
         take = judged & (local <= ACCEPT * best[vertex])
         o, v = owner[take], vertex[take]
-        moved = np.einsum("nij,nj->ni", rot[o], V[v] - V[centre][o]) + t[o]
+        moved = np.einsum("nij,nj->ni", rot[o], V[v] - at[o]) + t[o]
         count = np.bincount(v, minlength=n)
-        ok = count > 0                                                    # a vertex in no patch keeps R
-        out = out.copy()
+        ok = count > 0
         for axis in range(3):
             out[ok, axis] = np.bincount(v, moved[:, axis], minlength=n)[ok] / count[ok]
     return out
