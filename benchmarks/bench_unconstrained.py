@@ -55,7 +55,7 @@ def main():
             exact = sum(abs(a - b) <= 1 for a, b in zip(m["starts"], seq.starts))
             print(f"seed {seed} {name:9s}: ARI {m['ari']:.3f}, {m['clusters']} clusters, start frames "
                   f"{m['starts']} (truth {seq.starts}, {exact}/{len(seq.starts)} within one), kinds "
-                  f"{'/'.join(k[:2] for k in m['kinds'])} (truth {'/'.join(k[:2] for k in seq.kinds)}), "
+                  f"{'/'.join(k[:3] for k in m['kinds'])} (truth {'/'.join(k[:3] for k in seq.kinds)}), "
                   f"{m['wall']:.1f} s")
     for name, scores in totals.items():
         print(f"{name}: mean ARI per frame over seeds 0-{args.seeds - 1}: {np.mean(scores):.4f} "

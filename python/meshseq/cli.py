@@ -5,7 +5,7 @@
                     [--no-preview] [--quiet]
                     [--matching auto|identity|cpd|MATCHDIR] [CPD options]
     meshseq match INPUT... -o MATCHDIR [--beta F] [--lambda F] [--w F] [--tol F] [--max-iter N]
-                  [--patch F] [--projection closest|tangent] [--workers N] [--quiet]
+                  [--patch F] [--smoothing N] [--projection closest|tangent] [--workers N] [--quiet]
     meshseq demo -o OUT [--noise F] [--frames N] [--vertices N] [--quiet]
 
 Bad input or output gets one line on stderr naming the file and the problem, exit 1;
@@ -79,6 +79,9 @@ def _match_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--patch", type=float, default=d.patch,
                    help="rigid patches refining CPD on the next surface, as a fraction of the vertices "
                         "(default %(default)g; 0: CPD alone, as the paper)")
+    g.add_argument("--smoothing", type=int, default=d.smoothing,
+                   help="Taubin iterations of both frames the patches fit through, for noisy surfaces "
+                        "(default %(default)d: derived from the surfaces' roughness, none when clean; 0: none)")
     g.add_argument("--projection", choices=PROJECTIONS, default=d.projection,
                    help="onto the next surface: exact closest point (default) or the paper's tangent plane")
     g.add_argument("--workers", type=int, default=d.workers,
@@ -89,7 +92,8 @@ def _options(args):
     from .matching.pair import MatchOptions
 
     return MatchOptions(beta=args.beta, lam=args.lam, w=args.w, tol=args.tol, max_iter=args.max_iter,
-                        patch=args.patch, projection=args.projection, workers=args.workers)
+                        patch=args.patch, smoothing=args.smoothing, projection=args.projection,
+                        workers=args.workers)
 
 
 def build_parser() -> argparse.ArgumentParser:

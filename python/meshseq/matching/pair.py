@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 
 from .. import _core
 from .cpd import FINE_ITER, deformable_cpd, vertex_areas
+from .denoise import roughness, smoothing_iterations, taubin
 from .patches import refine_patches
 
 PROJECTIONS = ("closest", "tangent")
@@ -27,8 +28,10 @@ class MatchOptions:
     on the next surface, as a fraction of the vertices (default 0.03, the segmentation's
     smallest part; 0: CPD alone, as the paper; patches.py). projection: 'closest' (exact
     closest point on the next frame's triangles, the default) or 'tangent' (the paper's
-    tangent plane of the nearest vertex). workers: parallel worker processes over pairs
-    (0: one per core)."""
+    tangent plane of the nearest vertex). smoothing: Taubin iterations of both frames that the
+    patches fit through (denoise.py): -1 derives them from the surfaces' roughness (one pair
+    alone from its own, a sequence from the median over its pairs; none on clean surfaces),
+    0 none. workers: parallel worker processes over pairs (0: one per core)."""
 
     beta: float = 2.0
     lam: float = 2.0
@@ -37,6 +40,7 @@ class MatchOptions:
     max_iter: int = 150
     patch: float = 0.03
     projection: str = "closest"
+    smoothing: int = -1
     workers: int = 0
 
     def __post_init__(self):
@@ -50,6 +54,8 @@ class MatchOptions:
             raise ValueError("max_iter must be >= 1 and tol > 0")
         if not 0 <= self.patch < 1:
             raise ValueError("patch must be in [0, 1)")
+        if self.smoothing < -1:
+            raise ValueError("smoothing must be >= 0, or -1 (derived from the data)")
 
     def cpd(self) -> dict:
         d = asdict(self)
@@ -84,7 +90,9 @@ class PairMatch:
     (n_i, 3) float64, P - V; quality: coverage (mean distance from frame i+1's vertices to the
     nearest registered point, in median edge lengths), residual (mean distance from the
     registered points to the surface, same unit), distortion (median |log| edge length ratio),
-    flipped (fraction of frame i's area registered inside out), iterations, converged; failed:
+    flipped (fraction of frame i's area registered inside out), roughness (denoise.roughness of
+    the patches' points before any smoothing; None when they were not fitted so), smoothing (the
+    Taubin iterations the patches fitted through), iterations, converged; failed:
     whether the pair could not be registered (coverage, distortion or flipped over its limit)."""
 
     map: np.ndarray
@@ -142,14 +150,23 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     # One AABB tree over frame i+1 serves the patches and the closest-point projections (none
     # is built for CPD alone projected onto tangent planes).
     surface = _core.SurfaceQueries(Vn, Fn) if options.patch > 0 or options.projection == "closest" else None
+    edge = median_edge(Vn, Fn)
+    smoothing, rough = max(options.smoothing, 0), None
     if options.patch > 0:
-        R = refine_patches(V, F, surface.closest(C)[0], Vn, Fn, options.patch, surface=surface)
+        if smoothing == 0:
+            R = refine_patches(V, F, surface.closest(C)[0], Vn, Fn, options.patch, surface=surface)
+            rough = roughness(V, F, R, surface, edge)
+            if options.smoothing < 0:
+                smoothing = smoothing_iterations(rough)
+        if smoothing > 0:  # noisy surfaces: the patches' motions fitted on smoothed copies of both
+            Vs, Vns = taubin(V, F, smoothing), taubin(Vn, Fn, smoothing)
+            smooth = _core.SurfaceQueries(Vns, Fn)
+            R = refine_patches(Vs, F, smooth.closest(C)[0], Vns, Fn, options.patch, surface=smooth) + (V - Vs)
     else:
         R = C
     P = surface.closest(R)[0] if options.projection == "closest" else _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
     _, nearest = tree.query(R)
-    edge = median_edge(Vn, Fn)
     cover, _ = cKDTree(R).query(Vn)
     # Distortion and flips judge CPD's own field: rigid patches keep every edge and every
     # triangle's orientation whatever the field did, so after them neither would show.
@@ -163,6 +180,8 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
         "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),
         "distortion": distortion,
         "flipped": flipped,
+        "roughness": rough,
+        "smoothing": smoothing,
         "iterations": int(reg.iterations),
         "converged": bool(reg.converged),
     }

@@ -4,6 +4,8 @@ match_sequence(src, options, out, progress) registers each frame onto the next. 
 independent: a pool of worker processes takes them, each worker holding only its pair's two
 frames (read from their files when the source has paths); results come back in frame order
 and go straight to the MatchDir on disk, so memory does not grow with the number of frames.
+When the surfaces turn out noisy (the median roughness of the pairs, denoise.py), every pair is
+matched a second time, its patches fitted through smoothed copies of its frames.
 """
 
 from __future__ import annotations
@@ -12,9 +14,13 @@ import multiprocessing as mp
 import os
 import warnings
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+
+import numpy as np
 
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
+from .denoise import smoothing_iterations
 from .pair import MatchOptions, match_pair, predicted_motion
 from .store import MatchDir
 
@@ -94,11 +100,10 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> No
             store.put(i, m)
 
 
-def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
-    """Match all pairs of src into the folder out; returns the MatchDir (closed)."""
+def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool) -> None:
+    """Every pair of src matched with options, in parallel, into store."""
     pairs = len(src) - 1
-    store = MatchDir.create(out, src.paths or [], [0] * len(src), options)
-    bar = Progress("matching", pairs, progress)
+    bar = Progress(label, pairs, progress)
     n = _workers(options, pairs)
     tasks = [(i, src.spec(i), src.spec(i + 1), options) for i in range(pairs)]
 
@@ -119,7 +124,34 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
             for result in pool.map(_work, tasks):
                 take(*result)
     bar.close()
-    retry_failed(src, options, store)
+
+
+def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
+    """Match all pairs of src into the folder out; returns the MatchDir (closed).
+
+    With options.smoothing -1 the pairs are first matched without smoothing; when the median of
+    their roughness asks for smoothing (denoise.smoothing_iterations), all are matched again
+    through that many iterations, one figure for the whole sequence as its noise is the
+    capture's (a pair's own roughness also carries its sampling: on clean decimated frames up
+    to twice the median, docs/matching.md). matching.json records it under "smoothing"."""
+    store = MatchDir.create(out, src.paths or [], [0] * len(src), options)
+    derive = options.smoothing < 0
+    _run(src, replace(options, smoothing=0) if derive else options, store, "matching", progress)
+    final = options
+    if derive:
+        rough = [p["roughness"] for p in store.doc["pairs"] if p["roughness"] is not None]
+        median = float(np.median(rough)) if rough else 0.0
+        final = replace(options, smoothing=smoothing_iterations(median))
+        store.doc["smoothing"] = {"iterations": final.smoothing, "roughness_median": median,
+                                  "derived": "denoise.smoothing_iterations of the median roughness of the pairs"}
+        if final.smoothing > 0:
+            first = {p["pair"]: p["roughness"] for p in store.doc["pairs"]}
+            _run(src, final, store, "matching (smoothed)", progress)
+            for p in store.doc["pairs"]:
+                p["roughness"] = first[p["pair"]]
+    else:
+        store.doc["smoothing"] = {"iterations": options.smoothing, "derived": "given"}
+    retry_failed(src, final, store)
     store.close()
     for w in store.warnings:
         warnings.warn(w, RegistrationWarning, stacklevel=2)

@@ -296,7 +296,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             bar.close()
             counts = [len(lab) for lab in labels]
             extra["matching"].update({
-                "options": store.doc["options"], "pairs": store.doc["pairs"], "warnings": store.warnings,
+                "options": store.doc["options"], "smoothing": store.doc.get("smoothing"),
+                "pairs": store.doc["pairs"], "warnings": store.warnings,
                 "remapping": remap, "saved": store.path if saved else None})
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra)))
