@@ -196,6 +196,41 @@ TEST_CASE("Sequence relaxation takes no vertex from a cluster at the minimum siz
   CHECK(relax.labels() == labels);
 }
 
+TEST_CASE("A region cut off because the rest changed its motion keeps the cluster's id and birth",
+          "[segmenter]") {
+  // The strip of the case above translating as one; at step 1 all but its last 5 columns move
+  // 0.3 further, and those 15 vertices go on as before. The step's fit of the whole leaves the
+  // 15 off by more than t_transf, the rest within it: the 15 are the region cut off. But the
+  // rest is the side whose motion changed (0.3 from the step-0 motion, over t_transf) and the
+  // region went on with it exactly: the region continues the cluster, its id and its birth at
+  // step 0, and the rest is the child made at step 1.
+  const TriangleMesh m = strip(40, 2);
+  Params p = params();
+  p.t_transf = 0.1;
+  p.error = ErrorType::average;
+  p.min_cluster = 0.1;
+  Segmenter seg(m, p);
+  std::vector<Eigen::Vector3d> X = m.V;
+  int id = -1;
+  for (int step = 0; step < 2; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    if (step == 1)
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (m.V[v].x() < 36.0) D[v].z() += 0.3;
+    seg.add_step(X, D);
+    if (step == 0) id = seg.labels()[0];
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto labels = seg.labels();
+  const int far = labels[m.V.size() - 1], near = labels[0];
+  REQUIRE(far != near);
+  CHECK(far == id);
+  CHECK(seg.clusters()[far].first_frame == 0);
+  CHECK(seg.clusters()[near].first_frame == 1);
+  CHECK(seg.clusters()[near].parent == far);
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(labels[v] == (m.V[v].x() >= 36.0 ? far : near));
+}
+
 TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no piece is within t_transf",
           "[segmenter]") {
   const TriangleMesh m = strip(10, 2);  // x = 0 .. 10; the right part (x > 3) is the larger

@@ -169,6 +169,24 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
       const int id = c.id;
       const Motion motion = c.motion;
       std::vector<Piece> pieces = decompose(adj_, region, P, p_);
+      // The side that goes on with the cluster's previous motion continues it, as in a
+      // decomposition below: the rest, unless a piece of the region of the cluster's kind, not
+      // under min_cluster, is explained better by that motion. The step's fit of the whole
+      // cluster is a compromise, and the region it leaves off can be the part that went on
+      // (a tube's two last parts, moving as one, when the last starts to turn on its own).
+      int heir = -1;
+      if (c.kind == ClusterKind::rigid && residual_stats(motion, rest, P.X, P.Y).error(p_.error) > p_.t_transf) {
+        double best = p_.t_transf;
+        for (std::size_t k = 0; k < pieces.size(); ++k) {
+          if (pieces[k].kind != c.kind || pieces[k].members.size() < min_size) continue;
+          const double r = residual_stats(motion, pieces[k].members, P.X, P.Y).error(p_.error);
+          if (r <= best) {
+            best = r;
+            heir = static_cast<int>(k);
+          }
+        }
+      }
+      if (heir >= 0) std::swap(rest, pieces[heir].members);
       c.members = std::move(rest);
       next.push_back(std::move(c));
       touched.push_back(1);
