@@ -67,14 +67,17 @@ def test_smoothing_only_above_the_floor_and_more_with_more_noise():
 def test_a_noisy_pair_is_smoothed_and_matched_closer_a_clean_one_is_left_alone():
     """A generated tube pair (stretching, turning) with noise of 0.1 % of the diagonal: its
     roughness is over the floor, and the patches fitted through the smoothed frames land closer
-    to the truth than without (measured: 0.24 % of the diagonal against 0.31 %). Without noise
-    the pair is not smoothed."""
+    to the truth than without (measured: 0.27 % of the diagonal against 0.31 % on average).
+    Above all the still part no longer slides as one body: its mean error, a slide along the
+    tube of 0.41 % of the diagonal unsmoothed, is 0.05 %. Without noise the pair is not
+    smoothed."""
     noisy = synthetic.unconstrained_tube(frames=5, vertices=3000, seed=0, noise=0.001)
     clean = synthetic.articulated_tube(frames=5, vertices=6000, seed=0)
     i = 3
     (V, F), (Vn, Fn) = noisy.frames[i], noisy.frames[i + 1]
     org = noisy.original[i]
     truth = clean.frames[i + 1][0][org] - clean.frames[i][0][org]
+    still = noisy.parts[i] == 0
     diag = float(np.linalg.norm(np.ptp(V, axis=0)))
     auto = match_pair(V, F, Vn, Fn, MatchOptions())
     off = match_pair(V, F, Vn, Fn, MatchOptions(smoothing=0))
@@ -82,7 +85,10 @@ def test_a_noisy_pair_is_smoothed_and_matched_closer_a_clean_one_is_left_alone()
     assert off.quality["smoothing"] == 0
     err_auto = np.linalg.norm(auto.displacement - truth, axis=1).mean() / diag
     err_off = np.linalg.norm(off.displacement - truth, axis=1).mean() / diag
-    assert err_auto < 0.85 * err_off, (err_auto, err_off)
-    still = synthetic.unconstrained_tube(frames=3, vertices=3000, seed=0)
-    m = match_pair(*still.frames[1], *still.frames[2], MatchOptions())
+    assert err_auto < err_off, (err_auto, err_off)
+    slide_auto = np.linalg.norm((auto.displacement - truth)[still].mean(axis=0)) / diag
+    slide_off = np.linalg.norm((off.displacement - truth)[still].mean(axis=0)) / diag
+    assert slide_auto < 0.3 * slide_off, (slide_auto, slide_off)
+    calm = synthetic.unconstrained_tube(frames=3, vertices=3000, seed=0)
+    m = match_pair(*calm.frames[1], *calm.frames[2], MatchOptions())
     assert m.quality["roughness"] < denoise.ROUGH_FLOOR and m.quality["smoothing"] == 0

@@ -24,7 +24,8 @@ Why: point-to-plane ICP on a noisy surface is held by the facets' noisy tilts (n
 the diagonal tilts the generated tubes' facets by about 5 degrees), so a patch keeps much of the slide it starts
 from and wanders where it started right (docs/matching.md). Fitted on smoothed copies of both
 frames, the motions are applied to the original vertices, and the points are then projected
-onto the original surface.
+onto the original surface; there a vertex takes the patches within ACCEPT_SMOOTHED of the best
+(patches.py) rather than ACCEPT.
 """
 
 from __future__ import annotations

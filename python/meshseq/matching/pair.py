@@ -16,7 +16,7 @@ from scipy.spatial import cKDTree
 from .. import _core
 from .cpd import FINE_ITER, deformable_cpd, vertex_areas
 from .denoise import roughness, smoothing_iterations, taubin
-from .patches import refine_patches
+from .patches import ACCEPT_SMOOTHED, refine_patches
 
 PROJECTIONS = ("closest", "tangent")
 
@@ -161,7 +161,8 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
         if smoothing > 0:  # noisy surfaces: the patches' motions fitted on smoothed copies of both
             Vs, Vns = taubin(V, F, smoothing), taubin(Vn, Fn, smoothing)
             smooth = _core.SurfaceQueries(Vns, Fn)
-            R = refine_patches(Vs, F, smooth.closest(C)[0], Vns, Fn, options.patch, surface=smooth) + (V - Vs)
+            R = refine_patches(Vs, F, smooth.closest(C)[0], Vns, Fn, options.patch, surface=smooth,
+                               accept=ACCEPT_SMOOTHED) + (V - Vs)
     else:
         R = C
     P = surface.closest(R)[0] if options.projection == "closest" else _core.project(Vn, Fn, R, options.projection)

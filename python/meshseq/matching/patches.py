@@ -75,6 +75,15 @@ LOCAL_POINTS = PATCH_POINTS // 2
 # static tube 0.51 -> 0.27 %. The 95th percentile (2.33) did about as well clean and worse
 # with noise (0.440 %), all patches alike (no limit) worse clean (0.162 %).
 ACCEPT = 3.372
+# The same limit on frames smoothed under noise (denoise.py): the 95th percentile of F(16, 16).
+# Chosen by measurement, not derived: one reading is that smoothed frames no longer level
+# every patch's misfit with noise, so that a patch from across a joint (the stretched part's,
+# next to the still part, which CPD's field drags) can be told and kept out of the mean, as on
+# clean frames. Measured (docs/matching.md): the noisy tubes
+# (noise 0.1 %, seeds 0-7) ARI 0.849 -> 0.899, lowest 0.740 -> 0.877. On unsmoothed frames the
+# 99th stays: at 2.333 the decimated horse fell from 0.609 to 0.520 at frame 0 and the horse
+# pair's error rose from 0.207 to 0.224 % (the clean tubes rose from 0.9235 to 0.9296).
+ACCEPT_SMOOTHED = 2.333
 # Threads of the closest-point queries (0: one a core; the sequence's worker processes set 1).
 THREADS = 0
 # Gauss-Newton iterations of every patch's ICP. Measured: 5 and 8 give the same error on the
@@ -202,10 +211,11 @@ def local_fit(r2: np.ndarray, near: np.ndarray, chunk: int = 64) -> np.ndarray:
 
 
 def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, Fn: np.ndarray,
-                   size: float, rounds: int = ROUNDS, surface=None) -> np.ndarray:
+                   size: float, rounds: int = ROUNDS, surface=None, accept: float = ACCEPT) -> np.ndarray:
     """Registered points (n, 3) of frame i's vertices (V, F), refined from R (n, 3) by `rounds`
     rounds of rigid patches of size x n vertices fitted onto frame i+1's surface (Vn, Fn); see
-    the module doc. surface: a SurfaceQueries of (Vn, Fn) already built (None: built here).
+    the module doc. surface: a SurfaceQueries of (Vn, Fn) already built (None: built here);
+    accept: the limit of step 3 (ACCEPT; ACCEPT_SMOOTHED on smoothed frames, denoise.py).
     Returns R unchanged when size <= 0, rounds < 1 or the frame is too small for patches."""
     n = len(V)
     k = min(n, int(round(size * n)))
@@ -237,7 +247,7 @@ def refine_patches(V: np.ndarray, F: np.ndarray, R: np.ndarray, Vn: np.ndarray, 
         judged = full | ~has_full[vertex]
         best = np.full(n, np.inf)
         np.minimum.at(best, vertex[judged], local[judged])
-        take = judged & (local <= ACCEPT * best[vertex])
+        take = judged & (local <= accept * best[vertex])
         o, v = owner[take], vertex[take]
         moved = np.einsum("nij,nj->ni", rot[o], V[v] - at[o]) + t[o]
         count = np.bincount(v, minlength=n)
