@@ -20,6 +20,32 @@ Params params() {
   p.error = ErrorType::max;
   return p;
 }
+
+// A strip of 40 x 2 quads (123 vertices) translating by (0, 0, 1) a step for two steps, segmented
+// with E_T average, t_transf 0.1 and min_cluster 0.1 (13 vertices); at step 1 the vertices whose
+// frame-0 x `further` picks move 0.3 further. Returns the cluster of vertex 0 after step 0.
+template <class Pick>
+int translate_then_part(Segmenter& seg, const TriangleMesh& m, Pick further) {
+  std::vector<Eigen::Vector3d> X = m.V;
+  int first = -1;
+  for (int step = 0; step < 2; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    if (step == 1)
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (further(m.V[v].x())) D[v].z() += 0.3;
+    seg.add_step(X, D);
+    if (step == 0) first = seg.labels()[0];
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  return first;
+}
+Params average_params() {
+  Params p = params();
+  p.t_transf = 0.1;
+  p.error = ErrorType::average;
+  p.min_cluster = 0.1;
+  return p;
+}
 }  // namespace
 
 TEST_CASE("Static half and translating half give two clusters of the right kinds", "[segmenter]") {
@@ -93,20 +119,8 @@ TEST_CASE("A part moving apart is cut even when the average residual of its clus
   // over t_transf of at least min_cluster (13 vertices). It is cut off as a child cluster made
   // at step 1; the strip's cluster keeps the rest, its id and its birth at step 0.
   const TriangleMesh m = strip(40, 2);
-  Params p = params();
-  p.t_transf = 0.1;
-  p.error = ErrorType::average;
-  p.min_cluster = 0.1;
-  Segmenter seg(m, p);
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 2; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    if (step == 1)
-      for (std::size_t v = 0; v < X.size(); ++v)
-        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
-    seg.add_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  Segmenter seg(m, average_params());
+  translate_then_part(seg, m, [](double x) { return x >= 36.0; });
   const auto labels = seg.labels();
   const int far = labels[m.V.size() - 1], near = labels[0];
   REQUIRE(far != near);
@@ -205,22 +219,8 @@ TEST_CASE("A region cut off because the rest changed its motion keeps the cluste
   // region went on with it exactly: the region continues the cluster, its id and its birth at
   // step 0, and the rest is the child made at step 1.
   const TriangleMesh m = strip(40, 2);
-  Params p = params();
-  p.t_transf = 0.1;
-  p.error = ErrorType::average;
-  p.min_cluster = 0.1;
-  Segmenter seg(m, p);
-  std::vector<Eigen::Vector3d> X = m.V;
-  int id = -1;
-  for (int step = 0; step < 2; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    if (step == 1)
-      for (std::size_t v = 0; v < X.size(); ++v)
-        if (m.V[v].x() < 36.0) D[v].z() += 0.3;
-    seg.add_step(X, D);
-    if (step == 0) id = seg.labels()[0];
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  Segmenter seg(m, average_params());
+  const int id = translate_then_part(seg, m, [](double x) { return x < 36.0; });
   const auto labels = seg.labels();
   const int far = labels[m.V.size() - 1], near = labels[0];
   REQUIRE(far != near);
