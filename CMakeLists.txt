@@ -37,6 +37,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
+  cpp/meshseq/segmentation/sequence_dates.cpp
   cpp/meshseq/segmentation/sequence_stretch_merge.cpp
   cpp/meshseq/segmentation/sequence_relaxation.cpp
   cpp/meshseq/segmentation/part_split.cpp

@@ -5,7 +5,7 @@
                     [--no-preview] [--quiet]
                     [--matching auto|identity|cpd|MATCHDIR] [CPD options]
     meshseq match INPUT... -o MATCHDIR [--beta F] [--lambda F] [--w F] [--tol F] [--max-iter N]
-                  [--patch F] [--smoothing N] [--projection closest|tangent] [--workers N] [--quiet]
+                  [--patch F] [--smoothing N] [--no-predict] [--projection closest|tangent] [--workers N] [--quiet]
     meshseq demo -o OUT [--noise F] [--frames N] [--vertices N] [--quiet]
 
 Bad input or output gets one line on stderr naming the file and the problem, exit 1;
@@ -54,7 +54,9 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "relaxes on every step's motion; 0 keeps the per-step boundaries)")
     p.add_argument("--merge-limit", type=float, default=None,
                    help="adjacent clusters whose motions over the sequence never differ by more than this many "
-                        "times what the steps' errors could make are merged (default 1; 0: none)")
+                        "times what the steps' errors could make are merged, and a cluster whose motion parted "
+                        "from its parent's by more than that before the step that cut it is dated from there "
+                        "(default 1; 0: neither)")
     p.add_argument("--splits", type=int, default=None,
                    help="most whole-sequence splits after the relaxation: a part, cut from one cluster or from "
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
@@ -82,6 +84,9 @@ def _match_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--smoothing", type=int, default=d.smoothing,
                    help="Taubin iterations of both frames the patches fit through, for noisy surfaces "
                         "(default %(default)d: derived from the surfaces' roughness, none when clean; 0: none)")
+    g.add_argument("--predict", action=argparse.BooleanOptionalAction, default=d.predict,
+                   help="register every pair again from the motion of the pair before it, kept unless it fits "
+                        "the next surface worse (default: on)")
     g.add_argument("--projection", choices=PROJECTIONS, default=d.projection,
                    help="onto the next surface: exact closest point (default) or the paper's tangent plane")
     g.add_argument("--workers", type=int, default=d.workers,
@@ -92,8 +97,8 @@ def _options(args):
     from .matching.pair import MatchOptions
 
     return MatchOptions(beta=args.beta, lam=args.lam, w=args.w, tol=args.tol, max_iter=args.max_iter,
-                        patch=args.patch, smoothing=args.smoothing, projection=args.projection,
-                        workers=args.workers)
+                        patch=args.patch, smoothing=args.smoothing, predict=args.predict,
+                        projection=args.projection, workers=args.workers)
 
 
 def build_parser() -> argparse.ArgumentParser:

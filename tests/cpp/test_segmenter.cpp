@@ -250,3 +250,40 @@ TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no p
   CHECK(seg.clusters()[other].first_frame == 1);
   CHECK(seg.clusters()[other].parent == id);
 }
+
+TEST_CASE("A cluster dated earlier over the sequence moves its record, event and steps", "[segmenter]") {
+  // The strip of translate_then_part: the far columns are cut at step 1. Dated from step 0
+  // (as SequenceDates would, had they moved apart then), the record and its creation event
+  // say 0, the events stay in step order, and the refit gives it a motion at step 0 too.
+  const TriangleMesh m = strip(40, 2);
+  Segmenter seg(m, average_params());
+  translate_then_part(seg, m, [](double x) { return x >= 36.0; });
+  const int far = seg.labels()[m.V.size() - 1];
+  REQUIRE(seg.clusters()[far].first_frame == 1);
+  CHECK_THROWS_AS(seg.apply_dates({DateChange{far, 1, 2, 3.0}}), std::invalid_argument);
+  seg.apply_dates({DateChange{far, 1, 0, 3.0}});
+  CHECK(seg.clusters()[far].first_frame == 0);
+  REQUIRE(seg.date_changes().size() == 1);
+  int previous = -1;
+  bool found = false;
+  for (const auto& e : seg.events()) {
+    CHECK(e.frame >= previous);
+    previous = e.frame;
+    if (e.cluster == far && e.type == Event::Type::created) found = e.frame == 0;
+  }
+  CHECK(found);
+  seg.begin_refit();
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 2; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    if (step == 1)
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
+    seg.refit_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto& motions = seg.clusters()[far].motions;
+  REQUIRE(motions.size() == 2);
+  CHECK(motions[0].frame == 0);
+  CHECK((motions[0].motion.b - Eigen::Vector3d(0, 0, 1)).norm() < 1e-9);
+}

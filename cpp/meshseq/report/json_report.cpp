@@ -154,6 +154,10 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   list(o, "stretch_merges", seg.stretch_merges(), [&](const Merge& m) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio) << "}";
   });
+  list(o, "dates_over_sequence", seg.date_changes(), [&](const DateChange& c) {
+    o << "{\"cluster\": " << c.cluster << ", \"from\": " << c.from << ", \"to\": " << c.to
+      << ", \"ratio\": " << num(c.ratio) << "}";
+  });
   // Extra members from the caller, spliced into the top-level object.
   std::string extra = r.extra;
   const auto lb = extra.find('{'), rb = extra.rfind('}');

@@ -14,7 +14,9 @@
 //              each; 0: the paper's per-step boundaries unchanged)
 // merge_limit  after the relaxation, adjacent clusters whose motions composed over the
 //              sequence differ by less than merge_limit x what the steps' errors add up to
-//              are merged (SequenceMerge; the error of one step is step_error()); 0: none
+//              are merged (SequenceMerge; the error of one step is step_error()), and a
+//              cluster whose motion parted from its parent's by more than that bound before
+//              the step that cut it is dated from there (SequenceDates); 0: neither
 // splits       most whole-sequence splits after it (PartSplit: the new part that gains most,
 //              cut from one cluster or from between two, when it gains more than the
 //              cheapest merge of two clusters would lose); -1: while one pays; 0: none

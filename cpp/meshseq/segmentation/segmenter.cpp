@@ -465,6 +465,24 @@ void Segmenter::apply_stretch_merges(const std::vector<int>& labels, const std::
   apply_kinds(k);
 }
 
+void Segmenter::apply_dates(const std::vector<DateChange>& d) {
+  for (const auto& c : d) {
+    if (c.cluster < 0 || c.cluster >= static_cast<int>(records_.size()) || c.to > c.from || c.to < 0)
+      throw std::invalid_argument("apply_dates: no such cluster, or not an earlier step");
+    ClusterRecord& r = records_[c.cluster];
+    if (r.kind != ClusterKind::static_) {
+      std::vector<StepMotion> gained;
+      for (int f = c.to; f < r.first_frame; ++f) gained.push_back(StepMotion{f, r.kind, Motion{}});
+      r.motions.insert(r.motions.begin(), gained.begin(), gained.end());
+    }
+    r.first_frame = c.to;
+    for (auto& e : events_)
+      if (e.cluster == c.cluster && e.type == Event::Type::created) e.frame = c.to;
+    date_changes_.push_back(c);
+  }
+  std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.frame < b.frame; });
+}
+
 void Segmenter::begin_refit() {
   old_kinds_.clear();
   for (const auto& c : live_) {

@@ -29,6 +29,7 @@
 #include "meshseq/segmentation/cluster_merging.h"
 #include "meshseq/segmentation/params.h"
 #include "meshseq/segmentation/part_split.h"
+#include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 
@@ -84,6 +85,10 @@ class Segmenter {
   // the clusters they made stretched.
   void apply_stretch_merges(const std::vector<int>& labels, const std::vector<Merge>& m,
                             const std::vector<KindChange>& k);
+  // Take first steps decided over the sequence (SequenceDates): the record and its creation
+  // event move to the earlier step, and the steps gained move by the cluster's kind (the refit
+  // fits them).
+  void apply_dates(const std::vector<DateChange>& d);
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
   // every step they moved (before a cluster's first step, by its parent's kind then), and
   // re-pose frame 0 with them: call begin_refit(), then refit_step(X, D) for every step in
@@ -97,6 +102,7 @@ class Segmenter {
   const std::vector<Merge>& merges() const { return merges_; }
   const std::vector<Merge>& stretch_merges() const { return stretch_merges_; }
   const std::vector<KindChange>& kind_changes() const { return kind_changes_; }
+  const std::vector<DateChange>& date_changes() const { return date_changes_; }
   double reconstruction_rmse() const;
   const Params& params() const { return p_; }
   const Mesh& mesh() const { return mesh_; }
@@ -136,6 +142,7 @@ class Segmenter {
   std::vector<Merge> merges_;
   std::vector<Merge> stretch_merges_;
   std::vector<KindChange> kind_changes_;
+  std::vector<DateChange> date_changes_;
   int step_ = 0;
   int refit_ = -1;  // the next step refit_step expects; -1 outside a refit
   std::map<int, std::map<int, ClusterKind>> old_kinds_;  // per final cluster, step -> kind, while refitting

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
@@ -19,6 +20,11 @@ std::map<int, ClusterKind> kinds_of(const Segmenter& seg) {
 std::map<int, int> first_frames_of(const Segmenter& seg) {
   std::map<int, int> f;
   for (const auto& r : seg.clusters()) f[r.id] = r.first_frame;
+  return f;
+}
+std::map<int, int> parents_of(const Segmenter& seg) {
+  std::map<int, int> f;
+  for (const auto& r : seg.clusters()) f[r.id] = r.parent;
   return f;
 }
 }  // namespace
@@ -106,6 +112,15 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     seg.apply_split(search.labels(), *search.split());
     splits.push_back(*search.split());
     relax();
+  }
+  // First steps: a cluster whose motion had parted from its parent's before the step that cut
+  // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
+  if (p.merge_limit > 0.0 && p.t_static > 0.0) {
+    SequenceDates d(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), parents_of(seg), p.step_error(),
+                    p.merge_limit);
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { d.add_step(X, D); });
+    tick("dates");
+    seg.apply_dates(d.dates());
   }
   // The motions of the final clusters, and the reconstruction figure with them, even when
   // nothing changed here: the clusters of the early steps are not the final ones.

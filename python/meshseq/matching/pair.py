@@ -31,7 +31,9 @@ class MatchOptions:
     tangent plane of the nearest vertex). smoothing: Taubin iterations of both frames that the
     patches fit through (denoise.py): -1 derives them from the surfaces' roughness (one pair
     alone from its own, a sequence from the median over its pairs; none on clean surfaces),
-    0 none. workers: parallel worker processes over pairs (0: one per core)."""
+    0 none. predict: in a sequence, register each pair (i >= 1) again starting from the motion
+    of the pair before it, and keep that unless it fits the surface worse (sequence.py).
+    workers: parallel worker processes over pairs (0: one per core)."""
 
     beta: float = 2.0
     lam: float = 2.0
@@ -41,6 +43,7 @@ class MatchOptions:
     patch: float = 0.03
     projection: str = "closest"
     smoothing: int = -1
+    predict: bool = True
     workers: int = 0
 
     def __post_init__(self):
@@ -89,11 +92,13 @@ class PairMatch:
     """map: (n_i,) int32, the vertex of frame i+1 of each vertex of frame i; displacement:
     (n_i, 3) float64, P - V; quality: coverage (mean distance from frame i+1's vertices to the
     nearest registered point, in median edge lengths), residual (mean distance from the
-    registered points to the surface, same unit), distortion (median |log| edge length ratio),
-    flipped (fraction of frame i's area registered inside out), roughness (denoise.roughness of
-    the patches' points before any smoothing; None when they were not fitted so), smoothing (the
-    Taubin iterations the patches fitted through), iterations, converged; failed:
-    whether the pair could not be registered (coverage, distortion or flipped over its limit)."""
+    registered points to the surface, same unit; residual_sd its standard deviation), distortion
+    (median |log| edge length ratio), flipped (fraction of frame i's area registered inside
+    out), roughness (denoise.roughness of the patches' points before any smoothing; None when
+    they were not fitted so), smoothing (the Taubin iterations the patches fitted through),
+    start ("rest", or "predicted" when the registration started from a predicted motion),
+    iterations, converged; failed: whether the pair could not be registered (coverage,
+    distortion or flipped over its limit)."""
 
     map: np.ndarray
     displacement: np.ndarray
@@ -176,13 +181,16 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     after = np.linalg.norm(C[e[:, 0]] - C[e[:, 1]], axis=1)
     distortion = float(np.median(np.abs(np.log(np.maximum(after, 1e-300) / np.maximum(before, 1e-300)))))
     flipped = flipped_area(C, F, Vn, Fn, nearest_of=tree)
+    off = np.linalg.norm(R - P, axis=1) / edge
     quality = {
         "coverage": float(cover.mean() / edge),
-        "residual": float(np.linalg.norm(R - P, axis=1).mean() / edge),
+        "residual": float(off.mean()),
+        "residual_sd": float(off.std()),
         "distortion": distortion,
         "flipped": flipped,
         "roughness": rough,
         "smoothing": smoothing,
+        "start": "rest" if start is None else "predicted",
         "iterations": int(reg.iterations),
         "converged": bool(reg.converged),
     }

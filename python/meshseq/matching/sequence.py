@@ -5,13 +5,17 @@ independent: a pool of worker processes takes them, each worker holding only its
 frames (read from their files when the source has paths); results come back in frame order
 and go straight to the MatchDir on disk, so memory does not grow with the number of frames.
 When the surfaces turn out noisy (the median roughness of the pairs, denoise.py), every pair is
-matched a second time, its patches fitted through smoothed copies of its frames.
+matched a second time, its patches fitted through smoothed copies of its frames. Then every
+pair i >= 1 is registered once more, starting from the motion of the pair before it (as it was
+matched by the pass before), and keeps that registration unless it fits the next surface
+worse (keeps_predicted).
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import shutil
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
@@ -39,6 +43,16 @@ def _work(task):
     V, F = _load(here)
     Vn, Fn = _load(there)
     return i, match_pair(V, F, Vn, Fn, options), len(Vn)
+
+
+def _work_predicted(task):
+    """Pair i registered from the motion predicted by pair i-1's displacements (read from the
+    file `previous`); frame i-1's vertices are held only while predicting."""
+    i, before, here, there, previous, options = task
+    V, F = _load(here)
+    start = predicted_motion(V, _load(before)[0], np.load(previous))
+    Vn, Fn = _load(there)
+    return i, match_pair(V, F, Vn, Fn, options, start=start), len(Vn)
 
 
 def single_blas_thread() -> None:
@@ -82,6 +96,25 @@ def _score(m) -> tuple:
     return (m["failed"], m.get("flipped", 0.0), m["distortion"])
 
 
+# A pair registered from a predicted motion keeps that registration unless its points end
+# farther from the next surface than the registration from rest put them, by more than Z_WORSE
+# standard errors of the difference of the two mean residuals (one-sided: about 2 % of equally
+# good registrations would be refused by chance). Ties go to the prediction: a surface that
+# slides along itself (a stretching cylinder) leaves the residual blind, and there a motion
+# that goes on as it went is the likelier one (docs/matching.md).
+Z_WORSE = 2.0
+
+
+def keeps_predicted(new: dict, old: dict, n: int) -> bool:
+    """Whether the registration from the predicted motion (quality new) replaces the one from
+    rest (quality old) of a pair of n vertices: the better of the two by _score when either
+    failed, else unless new's mean residual is significantly larger."""
+    if new["failed"] or old["failed"]:
+        return _score(new) < _score(old)
+    se = np.sqrt((new["residual_sd"] ** 2 + old["residual_sd"] ** 2) / max(n, 1))
+    return new["residual"] - old["residual"] <= Z_WORSE * se
+
+
 def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> None:
     """A pair (i >= 1) that could not be registered is registered again, starting from the
     motion of the pair before it (predicted_motion: what frame i would do if it moved on as
@@ -100,30 +133,59 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> No
             store.put(i, m)
 
 
-def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool) -> None:
-    """Every pair of src matched with options, in parallel, into store."""
-    pairs = len(src) - 1
-    bar = Progress(label, pairs, progress)
-    n = _workers(options, pairs)
-    tasks = [(i, src.spec(i), src.spec(i + 1), options) for i in range(pairs)]
-
-    def take(i, m, n_next):
-        store.doc["vertex_counts"][i] = len(m.map)
-        store.doc["vertex_counts"][i + 1] = n_next
-        store.put(i, m)
-        bar.step()
-
+def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, take) -> None:
+    """work(task) for every task, in parallel worker processes; take(*result) in task order."""
+    bar = Progress(label, len(tasks), progress)
+    n = _workers(options, len(tasks))
     if n == 1:
-        for result in map(_work, tasks):
+        results = map(work, tasks)
+        for result in results:
             take(*result)
+            bar.step()
     else:
         # fork where there is one: spawned (and fork-server) workers would re-run the
         # caller's main script. Each worker then runs one thread (_worker_init).
         method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
         with ProcessPoolExecutor(n, mp_context=mp.get_context(method), initializer=_worker_init) as pool:
-            for result in pool.map(_work, tasks):
+            for result in pool.map(work, tasks):
                 take(*result)
+                bar.step()
     bar.close()
+
+
+def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool) -> None:
+    """Every pair of src matched with options, in parallel, into store."""
+    def take(i, m, n_next):
+        store.doc["vertex_counts"][i] = len(m.map)
+        store.doc["vertex_counts"][i + 1] = n_next
+        store.put(i, m)
+
+    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options) for i in range(len(src) - 1)], options, label,
+          progress, take)
+
+
+def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progress: bool = False) -> None:
+    """Every pair i >= 1 of store registered again from predicted_motion of pair i-1 as store
+    holds it, in parallel; the pairs keeps_predicted accepts replace store's once all are done
+    (the workers read store's pairs meanwhile), staged in a sub-folder that is removed after."""
+    tasks = [(i, src.spec(i - 1), src.spec(i), src.spec(i + 1), MatchDir.pair_file(store.path, i - 1, "displacement"),
+              options) for i in range(1, len(src) - 1)]
+    if not tasks:
+        return
+    staged = MatchDir.create(os.path.join(store.path, ".predicted"), [], list(store.doc["vertex_counts"]), options)
+    kept = []
+
+    def take(i, m, n_next):
+        if keeps_predicted({"failed": m.failed, **m.quality}, store.entry(i), len(m.map)):
+            staged.put(i, m)
+            kept.append(i)
+
+    try:
+        _pool(_work_predicted, tasks, options, "matching (predicted)", progress, take)
+        for i in kept:
+            store.adopt(staged, i)
+    finally:
+        shutil.rmtree(staged.path, ignore_errors=True)
 
 
 def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
@@ -151,6 +213,8 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
                 p["roughness"] = first[p["pair"]]
     else:
         store.doc["smoothing"] = {"iterations": options.smoothing, "derived": "given"}
+    if options.predict:
+        predict_pass(src, final, store, progress)
     retry_failed(src, final, store)
     store.close()
     for w in store.warnings:

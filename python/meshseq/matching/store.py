@@ -46,11 +46,29 @@ class MatchDir:
                "inputs": [os.path.abspath(p) for p in frame_paths], "options": asdict(options), "pairs": []}
         return cls(path, doc)
 
+    @staticmethod
+    def pair_file(path: str, i: int, what: str) -> str:
+        """The file of pair i's `what` ("map" or "displacement") in the matching folder path."""
+        return os.path.join(path, f"pair_{i:04d}.{what}.npy")
+
     def put(self, i: int, m: PairMatch) -> None:
         """Store pair i (replacing it if it is there already)."""
-        np.save(os.path.join(self.path, f"pair_{i:04d}.map.npy"), m.map.astype(np.int32))
-        np.save(os.path.join(self.path, f"pair_{i:04d}.displacement.npy"), m.displacement.astype(np.float64))
-        entry = {"pair": i, "failed": m.failed, **m.quality}
+        np.save(self.pair_file(self.path, i, "map"), m.map.astype(np.int32))
+        np.save(self.pair_file(self.path, i, "displacement"), m.displacement.astype(np.float64))
+        self._enter({"pair": i, "failed": m.failed, **m.quality})
+
+    def entry(self, i: int) -> dict:
+        """Pair i's record in matching.json (quality figures, failed)."""
+        return next(p for p in self.doc["pairs"] if p["pair"] == i)
+
+    def adopt(self, other: "MatchDir", i: int) -> None:
+        """Move pair i of the matching other (another folder) into this one, replacing it."""
+        for what in ("map", "displacement"):
+            os.replace(self.pair_file(other.path, i, what), self.pair_file(self.path, i, what))
+        self._enter(other.entry(i))
+
+    def _enter(self, entry: dict) -> None:
+        i = entry["pair"]
         pairs = self.doc["pairs"]
         at = next((k for k, p in enumerate(pairs) if p["pair"] == i), None)
         if at is None:
@@ -88,7 +106,7 @@ class MatchDir:
         return self.doc["frames"] - 1
 
     def _load(self, i: int, what: str, shape_tail: tuple) -> np.ndarray:
-        p = os.path.join(self.path, f"pair_{i:04d}.{what}.npy")
+        p = self.pair_file(self.path, i, what)
         try:
             a = np.load(p, mmap_mode="r")
         except (OSError, ValueError) as e:

@@ -177,7 +177,9 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  every step's motion, as its tracked positions drift (docs/method.md).
     merge_limit  after the relaxation, adjacent clusters whose motions composed over the sequence
                  never differ by more than merge_limit x what the steps' errors could
-                 make are merged (SequenceMerge, docs/method.md; 0: none); None: 1.
+                 make are merged (SequenceMerge, docs/method.md), and a cluster whose motion
+                 had parted from its parent's by more than that bound before the step that
+                 cut it is dated from there (SequenceDates); 0: neither; None: 1.
     splits       most whole-sequence splits after the relaxation: the new part (cut from one
                  cluster, or from between two) that explains the motions since frame 0 (every
                  step's motion for a registered sequence) best is

@@ -1,0 +1,72 @@
+#include "meshseq/segmentation/sequence_dates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "meshseq/fit/centred_points.h"
+
+namespace meshseq {
+
+SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
+                             std::map<int, int> parent_of, double error, double limit)
+    : labels_(std::move(labels)), adjacent_(adjacent_label_pairs(adj, labels_)), error_(error), limit_(limit) {
+  if (!(error > 0.0)) throw std::invalid_argument("SequenceDates: the step error must be > 0");
+  for (int id : labels_) {
+    if (clusters_.count(id)) continue;
+    const auto k = kind_of.find(id);
+    const auto f = first_of.find(id);
+    const auto p = parent_of.find(id);
+    clusters_.emplace(id, Cluster{k == kind_of.end() ? ClusterKind::rigid : k->second,
+                                  f == first_of.end() ? 0 : f->second, p == parent_of.end() ? -1 : p->second, {}});
+  }
+}
+
+void SequenceDates::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+  if (X.size() != labels_.size() || D.size() != labels_.size())
+    throw std::invalid_argument("SequenceDates: one position and displacement per frame-0 vertex");
+  const Eigen::Vector3d c = centroid(X);
+  for (auto& [id, cl] : clusters_) cl.steps.emplace_back();
+  for (std::size_t v = 0; v < X.size(); ++v) clusters_.at(labels_[v]).steps.back().add(X[v] - c, X[v] + D[v] - c);
+}
+
+double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step) const {
+  const FitSums& S = c.steps[step];
+  if (S.n <= 0.0) return 0.0;
+  const Motion mc = fit_motion(c.kind, S);
+  const Motion mp = fit_motion(p.kind, p.steps[step]);
+  Motion d;
+  d.L = mc.L - mp.L;
+  d.b = mc.b - mp.b;
+  FitSums x;  // c's positions at the step, y = 0: sse is then the sum of |d(x)|^2
+  x.n = S.n;
+  x.sx = S.sx;
+  x.sxx = S.sxx;
+  return std::sqrt(d.sse(x) / S.n) / (error_ * std::sqrt(2.0));
+}
+
+std::vector<DateChange> SequenceDates::dates() {
+  std::vector<DateChange> out;
+  for (auto& [id, c] : clusters_) {  // by id: parents first
+    const auto p = clusters_.find(c.parent);
+    if (c.parent < 0 || p == clusters_.end() || p->first == id ||
+        !adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)}))
+      continue;
+    int to = c.first;
+    double least = std::numeric_limits<double>::infinity();
+    for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= std::max(p->second.first, 0); --j) {
+      const double r = ratio(c, p->second, static_cast<std::size_t>(j));
+      if (!(r > limit_)) break;
+      to = j;
+      least = std::min(least, r);
+    }
+    if (to < c.first) {
+      out.push_back(DateChange{id, c.first, to, least});
+      c.first = to;
+    }
+  }
+  return out;
+}
+
+}  // namespace meshseq

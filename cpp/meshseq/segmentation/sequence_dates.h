@@ -1,0 +1,72 @@
+// SequenceDates: after the whole-sequence stage, a cluster whose own motion had already parted
+// from its parent's before the step that cut it off is dated from the step where it parted.
+//
+// A step cuts a region off its cluster once the cluster's model leaves it more than t_transf
+// off. A motion that parts slowly from its neighbour's, or one the cluster's model absorbs (the
+// generated tube's stretched part and the part it pushes, one stretch within t_transf for two
+// steps), is cut steps after it began. Over those steps the region's own motion and its
+// parent's already differ by more than the registration error can make: for a final cluster c
+// whose parent p is final, with W_c,j and W_p,j their motions at step j (each fitted to its
+// final vertices by its kind's model),
+//
+//     r_j = RMS over the vertices v of c of |W_c,j(x_v) - W_p,j(x_v)|  /  (error x sqrt 2)
+//
+// (x_v the position at frame j; the bound of one step in SequenceMerge: each fit takes up at
+// most the error of its own vertices). Going back from the step before c's first step, as long
+// as r_j > limit and j is not before p's first step, c is dated j. Parents come before their
+// children (a child's id is larger), so a parent dated earlier lets its child go further back.
+// Only a child that borders its parent: a parent's model carried to vertices beyond its
+// neighbours is an extrapolation (a stretch's grows with the distance), and the region around
+// such a child is another cluster (a part cut from the stretched part's cluster together with
+// the part between them would be dated by the stretch it never followed).
+//
+// Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
+//               kind_of, first_of, parent_of (cluster id -> kind, first step, parent id or
+//               -1), error (input units, > 0), limit.
+// add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
+//               at frame i+1; keeps every cluster's fit sums of the step (no positions).
+// dates()       the changes, by cluster id: {cluster, from, to, ratio}, ratio the smallest r_j
+//               over the steps to .. from-1.
+// Memory: per step and cluster one FitSums.
+#pragma once
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "meshseq/segmentation/adjacency.h"
+#include "meshseq/segmentation/cluster_kind.h"
+
+namespace meshseq {
+
+struct DateChange {
+  int cluster;
+  int from;      // its first step as the steps made it
+  int to;        // the step its motion parted from its parent's
+  double ratio;  // the smallest r_j over steps to .. from-1 (> limit)
+};
+
+class SequenceDates {
+ public:
+  SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
+                std::map<int, int> parent_of, double error, double limit);
+  void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+  std::vector<DateChange> dates();
+
+ private:
+  struct Cluster {
+    ClusterKind kind;
+    int first;
+    int parent;
+    std::vector<FitSums> steps;  // per step, relative to that step's centre
+  };
+  double ratio(const Cluster& c, const Cluster& p, std::size_t step) const;
+
+  std::vector<int> labels_;
+  std::set<std::pair<int, int>> adjacent_;
+  std::map<int, Cluster> clusters_;
+  double error_;
+  double limit_;
+};
+
+}  // namespace meshseq
