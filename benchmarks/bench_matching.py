@@ -1,6 +1,6 @@
 """Benchmark of the matching of unconstrained sequences (issue: unconstrained sequences).
 
-    python benchmarks/bench_matching.py [--skip-pycpd] [--skip-sequences]
+    python benchmarks/bench_matching.py [--skip-pycpd] [--skip-sequences] [--no-predict]
 
 1. One pair: horse-gallop frame 01 (8431 vertices) onto frame 02 decimated to 7254 vertices
    (CGAL edge collapse keeping original vertices, so the undecimated frame 02 is the truth):
@@ -12,7 +12,8 @@
    adjusted Rand index of its frame-0 labels against the dynamic-mesh segmentation of the
    undecimated horse carried to the same vertices, for --decimations random decimations
    (default 6) and their mean, as that figure swings with the decimation; the camel and the gears: time, cluster
-   count, previews written to benchmarks/out/.
+   count, previews written to benchmarks/out/. --no-predict matches the sequences without
+   the pass that registers every pair again from the motion before it (MatchOptions.predict).
 Each measurement runs in its own process, so that peak memory is its own.
 """
 
@@ -73,8 +74,10 @@ SEQUENCE = r"""
 import glob, json, resource, sys, time, numpy as np
 import meshseq
 from meshseq import _core
+from meshseq.matching.pair import MatchOptions
 from meshseq.output.writer import save_segmentation
 name, pattern, out, decimate = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+options = MatchOptions(predict=sys.argv[5] == "1")
 files = sorted(glob.glob(pattern))
 t = time.perf_counter()
 if decimate:
@@ -85,9 +88,9 @@ if decimate:
         Vd, Fd, o = _core.decimate(V, F, int(rng.integers(2600, 4701)), int(rng.integers(2**31)))
         frames.append((Vd, Fd)); origs.append(o)
     t = time.perf_counter()
-    result = meshseq.segment(frames)
+    result = meshseq.segment(frames, match_options=options)
 else:
-    result = meshseq.segment(files)
+    result = meshseq.segment(files, match_options=options)
 el = time.perf_counter() - t
 save_segmentation(result, out)
 counts = result.document["vertex_counts"]
@@ -118,6 +121,8 @@ def main():
     ap.add_argument("--skip-sequences", action="store_true")
     ap.add_argument("--decimations", type=int, default=6,
                     help="decimated horse sequences (random seeds 7, 8, ...): its ARI swings with the decimation")
+    ap.add_argument("--no-predict", action="store_true",
+                    help="match the sequences without registering every pair again from the motion before it")
     args = ap.parse_args()
     horse = data_dir("horse-gallop")
     if horse is None:
@@ -148,7 +153,8 @@ def main():
     os.makedirs(out, exist_ok=True)
     aris = []
     for seed in range(7, 7 + args.decimations):
-        s = run(SEQUENCE, "horse", os.path.join(horse, "*.obj"), os.path.join(out, f"horse-decimated-{seed}"), seed)
+        s = run(SEQUENCE, "horse", os.path.join(horse, "*.obj"), os.path.join(out, f"horse-decimated-{seed}"), seed,
+                int(not args.no_predict))
         aris.append((s["ari_frame0"], s["ari_mean"]))
         print(f"horse gallop, every frame decimated to {s['vertices'][0]}-{s['vertices'][1]} vertices (seed {seed}): "
               f"matched and segmented in {s['time']:.1f} s wall ({s['time'] / (s['frames'] - 1):.2f} s a pair), peak "
@@ -162,7 +168,8 @@ def main():
         d = data_dir(pattern.split("/")[0])
         if d is None:
             continue
-        s = run(SEQUENCE, name, os.path.join(os.path.dirname(d), pattern), os.path.join(out, name), 0)
+        s = run(SEQUENCE, name, os.path.join(os.path.dirname(d), pattern), os.path.join(out, name), 0,
+                int(not args.no_predict))
         print(f"{name}: {s['frames']} frames of {s['vertices'][0]}-{s['vertices'][1]} vertices, {s['time']:.1f} s wall, "
               f"peak RSS {s['rss']:.0f} MB, {s['clusters']} clusters, t_transf {s['t_transf']:.4f} of the diagonal, "
               f"warnings {len(s['warnings'])}; preview in {os.path.relpath(os.path.join(out, name, 'preview.png'))}")
