@@ -382,8 +382,8 @@ def test_noisy_unconstrained_sequence_keeps_its_kinds_and_start_frames():
     docs/matching.md (the stretched part comes out rigid on two of them, as on clean tubes it
     can). Without the smoothing the still part came out rigid on all eight, its start frame
     late on five, and this seed's ARI was 0.809. The issue's ARI >= 0.90 is met under noise on
-    those eight seeds (mean 0.906) but not over sixteen (0.891, lowest 0.809; 0.874 here):
-    asserted is what holds on every seed of the eight."""
+    average (0.906 over those eight seeds, 0.905 over sixteen) but not on every seed (lowest
+    0.858; 0.874 here): asserted is what holds on every seed of the eight."""
     seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=0, noise=0.001)
     result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
     assert result.document["matching"]["smoothing"]["iterations"] > 0

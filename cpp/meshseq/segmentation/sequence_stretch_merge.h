@@ -47,10 +47,12 @@ namespace meshseq {
 
 // Measured on generated unconstrained tubes with the patch-refined matching (docs/method.md),
 // over the frames / the steps: slices of one stretched part fit 0.79-1.02 / 0.89-0.96 and
-// gain 0.62-0.72 / 0.57-0.65; a slice and its neighbouring part fit 1.26 / 4.4 and more; two
-// slices of one rigid part gain 0.98-0.99.
+// gain 0.62-0.72 / 0.57-0.65 (with every pair also started from the motion before, over the
+// frames up to 0.85: 0.816-0.845 on the five noisy tubes left in two slices); a slice and its
+// neighbouring part fit 1.26 / 4.4 and more; two slices of one rigid part gain 0.98-0.99. The
+// gain limit sits between 0.85 and 0.98.
 inline constexpr double kStretchMergeFit = 1.1;
-inline constexpr double kStretchMergeGain = 0.8;
+inline constexpr double kStretchMergeGain = 0.9;
 
 class SequenceStretchMerge {
  public:
