@@ -100,8 +100,9 @@ def _score(m) -> tuple:
 # farther from the next surface than the registration from rest put them, by more than Z_WORSE
 # standard errors of the difference of the two mean residuals (one-sided: about 2 % of equally
 # good registrations would be refused by chance). Ties go to the prediction: a surface that
-# slides along itself (a stretching cylinder) leaves the residual blind, and there a motion
-# that goes on as it went is the likelier one (docs/matching.md).
+# slides along itself (a stretching cylinder) leaves the residual blind, and there the start
+# from rest erred most on the generated tubes, where CPD's smooth field is pulled by a part
+# turning elsewhere (on a plain stretching cylinder neither start is better; docs/matching.md).
 Z_WORSE = 2.0
 
 
