@@ -1,8 +1,10 @@
 // ClusterKind: what a cluster does over a frame step, and the motion model that fits it.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
+#include "meshseq/fit/centred_points.h"
 #include "meshseq/fit/fit_sums.h"
 #include "meshseq/fit/horn.h"
 #include "meshseq/fit/residuals.h"
@@ -42,6 +44,17 @@ template <class Indices>
 FitSums sums_of(const Indices& idx, const StepPoints& P) {
   FitSums S;
   for (auto v : idx) S.add(P.X[v], P.Y[v]);
+  return S;
+}
+
+// One step's fit sums of every label's vertices: X[v] - c -> X[v] + D[v] - c, c the step's
+// centroid (returned), so that the centred moments keep their precision (fit_sums.h). The
+// whole-sequence stages (SequenceMerge, SequenceStretchMerge, SequenceDates) keep these per step.
+inline std::map<int, FitSums> step_sums_by_label(const std::vector<int>& labels, const std::vector<Eigen::Vector3d>& X,
+                                                 const std::vector<Eigen::Vector3d>& D, Eigen::Vector3d& c) {
+  c = centroid(X);
+  std::map<int, FitSums> S;
+  for (std::size_t v = 0; v < X.size(); ++v) S[labels[v]].add(X[v] - c, X[v] + D[v] - c);
   return S;
 }
 

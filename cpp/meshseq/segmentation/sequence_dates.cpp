@@ -5,8 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "meshseq/fit/centred_points.h"
-
 namespace meshseq {
 
 SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
@@ -26,9 +24,9 @@ SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std:
 void SequenceDates::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
   if (X.size() != labels_.size() || D.size() != labels_.size())
     throw std::invalid_argument("SequenceDates: one position and displacement per frame-0 vertex");
-  const Eigen::Vector3d c = centroid(X);
-  for (auto& [id, cl] : clusters_) cl.steps.emplace_back();
-  for (std::size_t v = 0; v < X.size(); ++v) clusters_.at(labels_[v]).steps.back().add(X[v] - c, X[v] + D[v] - c);
+  Eigen::Vector3d c;
+  auto S = step_sums_by_label(labels_, X, D, c);
+  for (auto& [id, cl] : clusters_) cl.steps.push_back(S[id]);
 }
 
 double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step) const {

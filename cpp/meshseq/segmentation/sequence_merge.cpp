@@ -30,10 +30,10 @@ SequenceMerge::SequenceMerge(const Adjacency& adj, std::vector<int> labels, std:
 void SequenceMerge::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
   if (X.size() != labels_.size() || D.size() != labels_.size())
     throw std::invalid_argument("SequenceMerge: one position and displacement per frame-0 vertex");
-  const Eigen::Vector3d c = centroid(X);
+  Eigen::Vector3d c;
+  auto S = step_sums_by_label(labels_, X, D, c);
   step_centres_.push_back(c);
-  for (auto& [id, cl] : clusters_) cl.steps.emplace_back();
-  for (std::size_t v = 0; v < X.size(); ++v) clusters_.at(labels_[v]).steps.back().add(X[v] - c, X[v] + D[v] - c);
+  for (auto& [id, cl] : clusters_) cl.steps.push_back(S[id]);
 }
 
 // T_k = W_k o T_(k-1), W_k the step's fitted motion in input coordinates.

@@ -37,9 +37,9 @@ void SequenceStretchMerge::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
 void SequenceStretchMerge::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
   if (X.size() != labels_.size() || D.size() != labels_.size())
     throw std::invalid_argument("SequenceStretchMerge: one position and displacement per frame-0 vertex");
-  const Eigen::Vector3d c = centroid(X);
-  for (auto& [id, cl] : clusters_) cl.steps.emplace_back();
-  for (std::size_t v = 0; v < X.size(); ++v) clusters_.at(labels_[v]).steps.back().add(X[v] - c, X[v] + D[v] - c);
+  Eigen::Vector3d c;
+  auto S = step_sums_by_label(labels_, X, D, c);
+  for (auto& [id, cl] : clusters_) cl.steps.push_back(S[id]);
 }
 
 bool SequenceStretchMerge::passes(const std::vector<FitSums>& a, ClusterKind ka, const std::vector<FitSums>& b,
