@@ -116,22 +116,29 @@ def keeps_predicted(new: dict, old: dict, n: int) -> bool:
     return new["residual"] - old["residual"] <= Z_WORSE * se
 
 
-def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir) -> None:
+def _predicted_task(src: FrameSource, store: MatchDir, i: int, options: MatchOptions) -> tuple:
+    """The task of _work_predicted for pair i: its three frames and pair i-1's file in store."""
+    return (i, src.spec(i - 1), src.spec(i), src.spec(i + 1), MatchDir.pair_file(store.path, i - 1, "displacement"),
+            options)
+
+
+def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir, tried: frozenset = frozenset()) -> None:
     """A pair (i >= 1) that could not be registered is registered again, starting from the
     motion of the pair before it (predicted_motion: what frame i would do if it moved on as
     frame i-1 did); the retry replaces it when it is better (docs/matching.md). Runs after the
-    parallel pass, in frame order, three frames at a time."""
+    parallel passes, in frame order, three frames at a time. tried: pairs already registered from
+    the motion of pair i-1 as store holds it (predict_pass); they are retried only once a retry
+    has replaced pair i-1, as from the same motion the registration would be the same."""
+    replaced = set()
     for q in list(store.doc["pairs"]):
         i = q["pair"]
-        if not q["failed"] or i == 0:
+        if not q["failed"] or i == 0 or (i in tried and i - 1 not in replaced):
             continue
-        V_prev, _ = src.mesh(i - 1)
-        V, F = src.mesh(i)
-        Vn, Fn = src.mesh(i + 1)
-        m = match_pair(V, F, Vn, Fn, options, start=predicted_motion(V, V_prev, store.displacement(i - 1)))
+        _, m, _ = _work_predicted(_predicted_task(src, store, i, options))
         m.quality["retried"] = True
         if _score({"failed": m.failed, **m.quality}) < _score(q):
             store.put(i, m)
+            replaced.add(i)
 
 
 def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, take) -> None:
@@ -139,8 +146,7 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     bar = Progress(label, len(tasks), progress)
     n = _workers(options, len(tasks))
     if n == 1:
-        results = map(work, tasks)
-        for result in results:
+        for result in map(work, tasks):
             take(*result)
             bar.step()
     else:
@@ -165,14 +171,15 @@ def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, p
           progress, take)
 
 
-def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progress: bool = False) -> None:
+def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progress: bool = False) -> frozenset:
     """Every pair i >= 1 of store registered again from predicted_motion of pair i-1 as store
     holds it, in parallel; the pairs keeps_predicted accepts replace store's once all are done
-    (the workers read store's pairs meanwhile), staged in a sub-folder that is removed after."""
-    tasks = [(i, src.spec(i - 1), src.spec(i), src.spec(i + 1), MatchDir.pair_file(store.path, i - 1, "displacement"),
-              options) for i in range(1, len(src) - 1)]
+    (the workers read store's pairs meanwhile), staged in a sub-folder that is removed after.
+    Returns the pairs registered from the motion of pair i-1 as store now holds it (those whose
+    pair i-1 was not replaced), for retry_failed."""
+    tasks = [_predicted_task(src, store, i, options) for i in range(1, len(src) - 1)]
     if not tasks:
-        return
+        return frozenset()
     staged = MatchDir.create(os.path.join(store.path, ".predicted"), [], list(store.doc["vertex_counts"]), options)
     kept = []
 
@@ -187,6 +194,7 @@ def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progr
             store.adopt(staged, i)
     finally:
         shutil.rmtree(staged.path, ignore_errors=True)
+    return frozenset(t[0] for t in tasks if t[0] - 1 not in kept)
 
 
 def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
@@ -214,9 +222,8 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
                 p["roughness"] = first[p["pair"]]
     else:
         store.doc["smoothing"] = {"iterations": options.smoothing, "derived": "given"}
-    if options.predict:
-        predict_pass(src, final, store, progress)
-    retry_failed(src, final, store)
+    tried = predict_pass(src, final, store, progress) if options.predict else frozenset()
+    retry_failed(src, final, store, tried)
     store.close()
     for w in store.warnings:
         warnings.warn(w, RegistrationWarning, stacklevel=2)
