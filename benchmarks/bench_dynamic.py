@@ -1,6 +1,6 @@
 """Benchmark of the dynamic-mesh segmentation (issue: segment dynamic meshes end to end).
 
-    python benchmarks/bench_dynamic.py [--skip-dem-bones] [--sizes 10000,40000,160000]
+    python benchmarks/bench_dynamic.py [--skip-dem-bones] [--sizes 10000,40000,160000] [--regions]
 
 Prints, for the horse gallop of ../shared/data (when present): wall time of reading,
 deriving thresholds, segmenting and writing, each apart; peak memory; cluster count;
@@ -8,6 +8,9 @@ reconstruction error of frame 0 re-posed by the clusters. Then the segmentation 
 generated sequences of growing size, and Dem Bones (py-dem-bones, optional) on the same
 horse frames with one bone per vertex, at 20 bones and at our cluster count, in the same run.
 Everything runs on one core (the core is single-threaded; Dem Bones gets OMP_NUM_THREADS=1).
+--regions prints, instead, how rigidly the horse's head, neck and torso move together: the
+RMS residual of each region under each region's rigid fit from frame 0 to every frame
+(docs/method.md, "Parts the steps did not see": why the defaults leave no neck).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import meshseq  # noqa: E402
-from common import data_dir, peak_rss_mb, reposing_errors, timed  # noqa: E402
+from common import data_dir, horn, peak_rss_mb, reposing_errors, timed  # noqa: E402
 from meshseq import _core, synthetic  # noqa: E402
 from meshseq.io.frames import FrameSource  # noqa: E402
 from meshseq.output.writer import save_segmentation  # noqa: E402
@@ -149,11 +152,49 @@ def scaling(sizes):
               f"peak RSS {peak_rss_mb():.0f} MB")
 
 
+# Hand-picked regions of the horse, as boxes in frame 0's bounding box normalised to [0, 1]
+# (z runs from the tail, 0, to the nose, 1; y from the hooves up).
+HORSE_REGIONS = {
+    "head": lambda N: (N[:, 2] > 0.86) & (N[:, 1] > 0.7),
+    "neck": lambda N: (N[:, 2] > 0.68) & (N[:, 2] < 0.8) & (N[:, 1] > 0.6),
+    "torso": lambda N: (N[:, 2] > 0.4) & (N[:, 2] < 0.6) & (N[:, 1] > 0.5),
+}
+
+
+def regions() -> None:
+    """RMS residual (fraction of the diagonal, over frames 1..N-1) of each region of
+    HORSE_REGIONS moved by each region's rigid fit from frame 0 to the frame."""
+    d = data_dir("horse-gallop")
+    if d is None:
+        print("horse-gallop: ../shared/data not found, skipped")
+        return
+    frames = [_core.read_mesh(f)[0] for f in sorted(glob.glob(os.path.join(d, "*.obj")))]
+    V0 = frames[0]
+    lo, hi = V0.min(0), V0.max(0)
+    diag = float(np.linalg.norm(hi - lo))
+    masks = {k: sel((V0 - lo) / (hi - lo)) for k, sel in HORSE_REGIONS.items()}
+    sq = {(a, b): [] for a in masks for b in masks}
+    for V in frames[1:]:
+        fits = {b: horn(V0[m], V[m]) for b, m in masks.items()}
+        for a, m in masks.items():
+            for b, (R, t) in fits.items():
+                sq[(a, b)].append(((V0[m] @ R.T + t - V[m]) ** 2).sum(1).mean())
+    print(f"horse gallop, rigid fits of regions from frame 0 ({len(frames) - 1} frames), "
+          "RMS residual as a fraction of the diagonal:")
+    for a, m in masks.items():
+        row = ", ".join(f"by the {b}'s fit {np.sqrt(np.mean(sq[(a, b)])) / diag:.3%}" for b in masks)
+        print(f"  {a} ({int(m.sum())} vertices): {row}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--skip-dem-bones", action="store_true")
     ap.add_argument("--sizes", default="10000,40000,160000")
+    ap.add_argument("--regions", action="store_true", help="only the horse's region fits (see the module doc)")
     args = ap.parse_args()
+    if args.regions:
+        regions()
+        return
     horse(args)
     scaling([int(s) for s in args.sizes.split(",")])
 
