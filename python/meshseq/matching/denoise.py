@@ -63,9 +63,10 @@ def umbrella(F: np.ndarray, n: int) -> csr_matrix:
     return diags(1.0 / np.maximum(k, 1.0)) @ A
 
 
-def roughness(V: np.ndarray, F: np.ndarray, C: np.ndarray, surface, edge: float) -> float:
-    """See the module doc. surface: SurfaceQueries of frame i+1; edge: its median edge."""
-    P, N, _ = surface.closest(C)
+def roughness(V: np.ndarray, F: np.ndarray, C: np.ndarray, surface, edge: float, closest=None) -> float:
+    """See the module doc. surface: SurfaceQueries of frame i+1; edge: its median edge;
+    closest: surface.closest(C) when the caller has it already (None: queried here)."""
+    P, N, _ = closest if closest is not None else surface.closest(C)
     s = ((C - P) * N).sum(axis=1)
     W = umbrella(F, len(V))
     has = np.asarray(W.sum(axis=1)).ravel() > 0

@@ -157,10 +157,12 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     surface = _core.SurfaceQueries(Vn, Fn) if options.patch > 0 or options.projection == "closest" else None
     edge = median_edge(Vn, Fn)
     smoothing, rough = max(options.smoothing, 0), None
+    on_surface = None  # surface.closest(R) once computed for the R that is kept
     if options.patch > 0:
         if smoothing == 0:
             R = refine_patches(V, F, surface.closest(C)[0], Vn, Fn, options.patch, surface=surface)
-            rough = roughness(V, F, R, surface, edge)
+            on_surface = surface.closest(R)
+            rough = roughness(V, F, R, surface, edge, closest=on_surface)
             if options.smoothing < 0:
                 smoothing = smoothing_iterations(rough)
         if smoothing > 0:  # noisy surfaces: the patches' motions fitted on smoothed copies of both
@@ -168,9 +170,13 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
             smooth = _core.SurfaceQueries(Vns, Fn)
             R = refine_patches(Vs, F, smooth.closest(C)[0], Vns, Fn, options.patch, surface=smooth,
                                accept=ACCEPT_SMOOTHED) + (V - Vs)
+            on_surface = None
     else:
         R = C
-    P = surface.closest(R)[0] if options.projection == "closest" else _core.project(Vn, Fn, R, options.projection)
+    if options.projection == "closest":
+        P = (on_surface or surface.closest(R))[0]
+    else:
+        P = _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
     _, nearest = tree.query(R)
     cover, _ = cKDTree(R).query(Vn)
