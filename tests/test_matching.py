@@ -397,6 +397,29 @@ def test_noisy_unconstrained_sequence_keeps_its_kinds_and_start_frames():
     assert ari >= 0.85, ari
 
 
+def test_a_noisy_still_surface_registered_frame_by_frame_is_one_static_cluster():
+    """A tube that never moves, every frame decimated on its own (1500-1800 vertices) with noise
+    of 0.05 % of the diagonal, as a capture of a still object would be. Registered pair by
+    pair, about one still vertex in twenty moves by more than T_static at a step, and the steps
+    cut the surface into four rigid pieces that each move by about the error; over the sequence
+    their tracked positions stay where they were (the rigid fit from frame 0 moves each by
+    0.13-0.50 T_static RMS), so each is found static and the static pieces merge."""
+    tube = synthetic.articulated_tube(frames=2, vertices=2000, seed=0)
+    V0, F0 = tube.frames[0]
+    diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
+    rng = np.random.default_rng(1)
+    frames = []
+    for k in range(6):
+        V, F, _ = _core.decimate(V0, F0, 1500 + 100 * (k % 4), k)
+        frames.append((V + rng.normal(0.0, 0.0005 * diag, V.shape), F))
+    result = meshseq.segment(frames, match_options=MatchOptions(workers=2))
+    assert len(result.final_clusters) == 1
+    assert result.cluster(int(result.final_clusters[0]))["kind"] == "static"
+    assert all(len(np.unique(labels)) == 1 for labels in result.labels)
+    found = [k for k in result.document["kinds_over_sequence"] if k["kind"] == "static"]
+    assert found and all(0.0 <= k["ratio"] < 1.0 for k in found)
+
+
 def test_unconstrained_sequence_with_cpd_labels_every_frame():
     seq = synthetic.unconstrained_tube(frames=4, vertices=1500, seed=1)
     result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))

@@ -41,3 +41,35 @@ TEST_CASE("A slowly stretching part is stretched over the sequence, a turning on
 TEST_CASE("A part that only translates is not stretched", "[kinds]") {
   CHECK(kinds_of_strip(0.0).empty());
 }
+
+namespace {
+// A strip in two clusters, both labelled rigid: the far one (x > 6) jitters, translated by
+// `shift` along y, alternately up and down; the near one translates by 10 x shift a frame.
+std::vector<KindChange> kinds_of_jitter(double shift, double t_static, int frames) {
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 6 ? 0 : 1;
+  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, t_static);
+  for (int f = 1; f <= frames; ++f) {
+    const double sign = f % 2 ? 1.0 : -1.0;
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) x += x.x() > 6 ? Eigen::Vector3d(0, sign * shift, 0) : Eigen::Vector3d(10 * shift * f, 0, 0);
+    k.add_frame(X);
+  }
+  return k.changes();
+}
+}  // namespace
+
+TEST_CASE("A rigid cluster that never moves by more than t_static is static over the sequence", "[kinds]") {
+  const auto changes = kinds_of_jitter(0.01, 0.02, 6);
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].to == ClusterKind::static_);
+  CHECK(changes[0].ratio == Approx(0.5).epsilon(1e-9));  // RMS displacement 0.01 of 0.02
+}
+
+TEST_CASE("A cluster that moves by t_static or more at one frame stays rigid", "[kinds]") {
+  CHECK(kinds_of_jitter(0.02, 0.02, 6).empty());
+  CHECK(kinds_of_jitter(0.01, 0.0, 6).empty());  // t_static 0: the static rule is off
+  CHECK(kinds_of_jitter(0.01, 0.02, 0).empty()); // no frame: nothing is known
+}

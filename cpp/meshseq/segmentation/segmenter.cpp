@@ -447,6 +447,7 @@ void Segmenter::apply_kinds(const std::vector<KindChange>& k) {
       if (l.id == c.cluster) l.kind = c.to;
     for (auto& m : r.motions)
       if (m.kind == from) m.kind = c.to;
+    if (c.to == ClusterKind::static_) r.motions.clear();  // a static cluster records no motion
     for (auto& e : events_)
       if (e.cluster == c.cluster && e.type == Event::Type::created && e.kind == from) e.kind = c.to;
     kind_changes_.push_back(c);

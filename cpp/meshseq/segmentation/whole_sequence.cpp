@@ -66,7 +66,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (moved > 0) seg.adopt_labels(r.labels());
   };
   {
-    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf);
+    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, p.t_static);
     positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
     tick("kinds");
     seg.apply_kinds(k.changes());
