@@ -30,7 +30,7 @@
 // changes()     the rigid clusters found static, with their ratio (largest RMS displacement of
 //               the rigid fit from frame 0, over t_static; < 1), and those found stretched, with
 //               theirs (stretch over rigid squared residual, summed over the frames), by id.
-// Memory: two fits' sums a cluster.
+// Memory: a cluster's tallies and its frame-0 sums; per frame, one fit's sums a cluster.
 #pragma once
 #include <map>
 #include <vector>
