@@ -36,6 +36,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
+  cpp/meshseq/segmentation/sequence_static.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
   cpp/meshseq/segmentation/sequence_dates.cpp
   cpp/meshseq/segmentation/sequence_stretch_merge.cpp

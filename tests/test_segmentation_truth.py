@@ -111,11 +111,30 @@ def test_slow_stretch_under_noise_is_found_over_the_sequence():
     result = meshseq.segment(seq.frames)
     c = majority_cluster(result, seq, 1)
     assert c["kind"] == "stretched"
-    assert [k["cluster"] for k in result.document["kinds_over_sequence"]] == [c["id"]]
+    # Found stretched over the sequence: the part's cluster, and any piece of it the steps left
+    # static and SequenceStatic took back, which then merged into it.
+    changed = [k["cluster"] for k in result.document["kinds_over_sequence"]]
+    assert c["id"] in changed
+    merged = {m["cluster"] for m in result.document["merges"] if m["into"] == c["id"]}
+    assert set(changed) - {c["id"]} <= merged
     steps_only = meshseq.segment(seq.frames, relax_rounds=0, merge_limit=0, splits=0)
     assert majority_cluster(steps_only, seq, 1)["kind"] == "rigid"
     for part in (2, 3, 4):
         assert majority_cluster(result, seq, part)["kind"] == "rigid"
+
+
+def test_a_part_too_slow_for_the_noise_at_every_step_is_taken_out_of_the_still_cluster():
+    """Noise of 0.2 % of the diagonal: the stretched part moves by less than T_static at most
+    steps, so the steps leave most of it inside the still part's static cluster, and the frame-0
+    ARI was 0.54. From frame 0 its vertices pass T_static, which no still vertex does in the whole
+    sequence (SequenceStatic, dynamic meshes): it is cut off and found stretched."""
+    seq = synthetic.articulated_tube(frames=12, parts=4, vertices=4000, noise=0.002, seed=2)
+    result = meshseq.segment(seq.frames)
+    moved = result.document["moved_from_static"]
+    assert moved and all(m["size"] >= result.parameters["min_cluster_vertices"] for m in moved)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    assert majority_cluster(result, seq, 0)["kind"] == "static"
+    assert majority_cluster(result, seq, 1)["kind"] == "stretched"
 
 
 def test_late_joint_under_noise_is_cut_by_the_noise_test():

@@ -144,6 +144,10 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
       << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": [" << w.weakest[0] << ", " << w.weakest[1]
       << "], \"loss\": " << num(w.loss / (d * d)) << "}";
   });
+  list(o, "moved_from_static", seg.moving_pieces(), [&](const MovingPiece& m) {
+    o << "{\"parent\": " << m.parent << ", \"piece\": " << m.piece << ", \"first_frame\": " << m.first_frame
+      << ", \"size\": " << m.members.size() << "}";
+  });
   list(o, "kinds_over_sequence", seg.kind_changes(), [&](const KindChange& k) {
     o << "{\"cluster\": " << k.cluster << ", \"kind\": " << json_string(to_string(k.to))
       << ", \"ratio\": " << num(k.ratio) << "}";

@@ -436,6 +436,26 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
   adopt_labels(labels);
 }
 
+void Segmenter::apply_moving_piece(const std::vector<int>& labels, const MovingPiece& p) {
+  if (p.piece != static_cast<int>(records_.size()) || p.parent < 0 || p.parent >= p.piece ||
+      records_[p.parent].kind != ClusterKind::static_)
+    throw std::invalid_argument("apply_moving_piece: the piece does not follow this segmentation");
+  ClusterRecord r;
+  r.id = p.piece;
+  r.kind = ClusterKind::rigid;
+  r.first_frame = p.first_frame;
+  r.last_frame = step_ - 1;
+  r.parent = p.parent;
+  records_.push_back(r);
+  live_.push_back(Live{r.id, r.kind, {}, Motion{}});
+  Event e{Event::Type::created, p.first_frame, r.id, p.parent, r.kind, r.kind};
+  events_.insert(std::upper_bound(events_.begin(), events_.end(), e,
+                                  [](const Event& a, const Event& b) { return a.frame < b.frame; }),
+                 e);
+  moving_pieces_.push_back(p);
+  adopt_labels(labels);
+}
+
 void Segmenter::apply_kinds(const std::vector<KindChange>& k) {
   for (const auto& c : k) {
     if (c.cluster < 0 || c.cluster >= static_cast<int>(records_.size()))

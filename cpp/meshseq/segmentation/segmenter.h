@@ -29,6 +29,7 @@
 #include "meshseq/segmentation/cluster_merging.h"
 #include "meshseq/segmentation/params.h"
 #include "meshseq/segmentation/part_split.h"
+#include "meshseq/segmentation/sequence_static.h"
 #include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
@@ -76,6 +77,10 @@ class Segmenter {
   // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
   // the steps did not see it) and a creation event. Then refit the motions.
   void apply_split(const std::vector<int>& labels, const Split& s);
+  // Take a moving piece of a static cluster (SequenceStatic) with the labels that give it
+  // p.piece, the next record id: a rigid record created at p.first_frame, and its creation
+  // event (SequenceKinds may then find it stretched).
+  void apply_moving_piece(const std::vector<int>& labels, const MovingPiece& p);
   // Take kinds decided over the sequence (SequenceKinds): the cluster's record, its creation
   // event and its recorded rigid steps take the new kind.
   void apply_kinds(const std::vector<KindChange>& k);
@@ -99,6 +104,7 @@ class Segmenter {
   const std::vector<ClusterRecord>& clusters() const { return records_; }
   const std::vector<Event>& events() const { return events_; }
   const std::vector<Split>& splits() const { return splits_; }
+  const std::vector<MovingPiece>& moving_pieces() const { return moving_pieces_; }
   const std::vector<Merge>& merges() const { return merges_; }
   const std::vector<Merge>& stretch_merges() const { return stretch_merges_; }
   const std::vector<KindChange>& kind_changes() const { return kind_changes_; }
@@ -139,6 +145,7 @@ class Segmenter {
   std::vector<ClusterRecord> records_;
   std::vector<Event> events_;
   std::vector<Split> splits_;
+  std::vector<MovingPiece> moving_pieces_;
   std::vector<Merge> merges_;
   std::vector<Merge> stretch_merges_;
   std::vector<KindChange> kind_changes_;

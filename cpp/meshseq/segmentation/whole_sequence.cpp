@@ -7,6 +7,7 @@
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
+#include "meshseq/segmentation/sequence_static.h"
 #include "meshseq/segmentation/sequence_stretch_merge.h"
 
 namespace meshseq {
@@ -65,6 +66,18 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
     if (moved > 0) seg.adopt_labels(r.labels());
   };
+  // Slow parts inside static clusters (a dynamic mesh: its positions do not drift).
+  if (!registered && p.t_static > 0.0) {
+    SequenceStatic still(seg.adjacency(), seg.labels(), kinds_of(seg), X0, p.t_static, min_size);
+    positions([&](const std::vector<Eigen::Vector3d>& X) { still.add_frame(X); });
+    tick("still");
+    std::vector<int> labels = seg.labels();
+    for (auto piece : still.pieces()) {
+      piece.piece = static_cast<int>(seg.clusters().size());
+      for (int v : piece.members) labels[v] = piece.piece;
+      seg.apply_moving_piece(labels, piece);
+    }
+  }
   {
     SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, p.t_static);
     positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
