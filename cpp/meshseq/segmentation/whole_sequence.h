@@ -1,8 +1,12 @@
 // finish_over_sequence: what the segmentation does with the whole sequence after its last
 // step, the same for the Python module and the C++ executable.
 //
-// 0. SequenceKinds (one pass over the positions): rigid clusters whose motion since frame 0 a
-//    uniaxial stretch explains become stretched (Segmenter::apply_kinds).
+// 0. SequenceStatic, a dynamic mesh only (one pass over the positions): the regions of a static
+//    cluster that moved away from frame 0 by T_static become rigid clusters
+//    (Segmenter::apply_moving_piece).
+// 0b. SequenceKinds (one pass over the positions): rigid clusters whose motion since frame 0
+//    never moves them by T_static become static, those a uniaxial stretch explains become
+//    stretched (Segmenter::apply_kinds).
 // 1. SequenceRelaxation, p.relax_rounds rounds (one pass over the frames each): boundaries
 //    move to where the motions from frame 0 to every frame put them; for a registered
 //    sequence (registered = true), where the motions of every step put them (its tracked
