@@ -417,21 +417,27 @@ void Segmenter::adopt_labels(const std::vector<int>& labels) {
   for (auto v : mesh_.vertices()) cluster_[v] = labels[v.idx()];
 }
 
-void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
-  if (s.piece != static_cast<int>(records_.size()) || s.parent < 0 || s.parent >= s.piece)
-    throw std::invalid_argument("apply_split: the split does not follow this segmentation");
+// A cluster the whole-sequence stage made: its record (alive to the last step), a live entry
+// and its creation event, kept in frame order.
+void Segmenter::add_sequence_record(int id, ClusterKind kind, int parent, int first_frame) {
   ClusterRecord r;
-  r.id = s.piece;
-  r.kind = records_[s.parent].kind;
-  r.first_frame = s.first_frame;
+  r.id = id;
+  r.kind = kind;
+  r.first_frame = first_frame;
   r.last_frame = step_ - 1;
-  r.parent = s.parent;
+  r.parent = parent;
   records_.push_back(r);
   live_.push_back(Live{r.id, r.kind, {}, Motion{}});
-  Event e{Event::Type::created, s.first_frame, r.id, s.parent, r.kind, r.kind};
+  Event e{Event::Type::created, first_frame, r.id, parent, r.kind, r.kind};
   events_.insert(std::upper_bound(events_.begin(), events_.end(), e,
                                   [](const Event& a, const Event& b) { return a.frame < b.frame; }),
                  e);
+}
+
+void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
+  if (s.piece != static_cast<int>(records_.size()) || s.parent < 0 || s.parent >= s.piece)
+    throw std::invalid_argument("apply_split: the split does not follow this segmentation");
+  add_sequence_record(s.piece, records_[s.parent].kind, s.parent, s.first_frame);
   splits_.push_back(s);
   adopt_labels(labels);
 }
@@ -440,18 +446,7 @@ void Segmenter::apply_moving_piece(const std::vector<int>& labels, const MovingP
   if (p.piece != static_cast<int>(records_.size()) || p.parent < 0 || p.parent >= p.piece ||
       records_[p.parent].kind != ClusterKind::static_)
     throw std::invalid_argument("apply_moving_piece: the piece does not follow this segmentation");
-  ClusterRecord r;
-  r.id = p.piece;
-  r.kind = ClusterKind::rigid;
-  r.first_frame = p.first_frame;
-  r.last_frame = step_ - 1;
-  r.parent = p.parent;
-  records_.push_back(r);
-  live_.push_back(Live{r.id, r.kind, {}, Motion{}});
-  Event e{Event::Type::created, p.first_frame, r.id, p.parent, r.kind, r.kind};
-  events_.insert(std::upper_bound(events_.begin(), events_.end(), e,
-                                  [](const Event& a, const Event& b) { return a.frame < b.frame; }),
-                 e);
+  add_sequence_record(p.piece, ClusterKind::rigid, p.parent, p.first_frame);
   moving_pieces_.push_back(p);
   adopt_labels(labels);
 }

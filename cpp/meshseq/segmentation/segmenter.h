@@ -125,6 +125,7 @@ class Segmenter {
   std::vector<int> moving_region(const Live& c, const Motion& m, const StepPoints& P) const;
   bool whole_kind(const Live& c, const StepPoints& P, ClusterKind& kind) const;
   int new_record(ClusterKind kind, int parent, std::size_t size);
+  void add_sequence_record(int id, ClusterKind kind, int parent, int first_frame);
   void end_record(int id);
   void refine(const StepPoints& P, std::vector<char>& touched);
   void merge_small(const StepPoints& P, std::vector<char>& touched);

@@ -1,5 +1,6 @@
 #include "meshseq/segmentation/whole_sequence.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -66,16 +67,20 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
     if (moved > 0) seg.adopt_labels(r.labels());
   };
-  // Slow parts inside static clusters (a dynamic mesh: its positions do not drift).
+  // Slow parts inside static clusters (a dynamic mesh: its positions do not drift); no pass
+  // over the frames when there is no static cluster.
   if (!registered && p.t_static > 0.0) {
-    SequenceStatic still(seg.adjacency(), seg.labels(), kinds_of(seg), X0, p.t_static, min_size);
-    positions([&](const std::vector<Eigen::Vector3d>& X) { still.add_frame(X); });
-    tick("still");
+    const auto kinds = kinds_of(seg);
     std::vector<int> labels = seg.labels();
-    for (auto piece : still.pieces()) {
-      piece.piece = static_cast<int>(seg.clusters().size());
-      for (int v : piece.members) labels[v] = piece.piece;
-      seg.apply_moving_piece(labels, piece);
+    if (std::any_of(labels.begin(), labels.end(), [&](int l) { return kinds.at(l) == ClusterKind::static_; })) {
+      SequenceStatic still(seg.adjacency(), labels, kinds, X0, p.t_static, min_size);
+      positions([&](const std::vector<Eigen::Vector3d>& X) { still.add_frame(X); });
+      tick("still");
+      for (auto piece : still.pieces()) {
+        piece.piece = static_cast<int>(seg.clusters().size());
+        for (int v : piece.members) labels[v] = piece.piece;
+        seg.apply_moving_piece(labels, piece);
+      }
     }
   }
   {

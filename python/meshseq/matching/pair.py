@@ -174,7 +174,7 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     else:
         R = C
     if options.projection == "closest":
-        P = (on_surface or surface.closest(R))[0]
+        P = (on_surface if on_surface is not None else surface.closest(R))[0]
     else:
         P = _core.project(Vn, Fn, R, options.projection)
     tree = cKDTree(Vn)
