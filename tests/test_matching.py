@@ -397,6 +397,30 @@ def test_noisy_unconstrained_sequence_keeps_its_kinds_and_start_frames():
     assert ari >= 0.85, ari
 
 
+def test_a_tube_carried_along_as_a_whole_keeps_its_still_part_apart():
+    """The generated tube (seed 0) carried along by 2.5 % of the diagonal a frame, as a captured
+    object on the move: its still part is then a rigid cluster, and one stretch of it and the
+    stretched part beside it fitted them better than their rigid motions, so the stretch merge
+    joined them (ARI 0.65; unmoved 0.89). A stretch of the stretched part alone fits it far
+    better, which the merge now asks (docs/method.md, "Slices of a slow stretch"): ARI 0.90, the still
+    part and the stretched part apart, every start frame within one."""
+    seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=0)
+    V0 = seq.frames[0][0]
+    step = np.array([0.025 * float(np.linalg.norm(V0.max(0) - V0.min(0))), 0.0, 0.0])
+    frames = [(V + k * step, F) for k, (V, F) in enumerate(seq.frames)]
+    result = meshseq.segment(frames, match_options=MatchOptions(workers=2))
+    ari = np.mean([meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(len(frames))])
+    majority = []
+    for part, start in enumerate(seq.starts):
+        ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
+        majority.append(int(ids[n.argmax()]))
+        assert abs(result.cluster(majority[-1])["first_frame"] - start) <= 1, (part, result.cluster(majority[-1]))
+    still, stretched = seq.kinds.index("static"), seq.kinds.index("stretched")
+    assert majority[still] != majority[stretched]
+    assert result.cluster(majority[still])["kind"] == "rigid"  # it moves with the whole
+    assert ari >= 0.85, ari
+
+
 def test_a_noisy_still_surface_registered_frame_by_frame_is_one_static_cluster():
     """A tube that never moves, every frame decimated on its own (1500-1800 vertices) with noise
     of 0.05 % of the diagonal, as a capture of a still object would be. Registered pair by

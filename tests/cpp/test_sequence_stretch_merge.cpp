@@ -2,7 +2,8 @@
 // x about x = 4 by 5 % a frame, labelled as two rigid slices (x <= 6, x > 6), as the steps cut
 // a slow stretch; x > 8 pushed along by the stretch and turning about its joint. The slices
 // merge into one stretched cluster; the turning end and the static part stay apart; two
-// slices of a part that only turns do not merge here (that is SequenceMerge's case).
+// slices of a part that only turns do not merge here (that is SequenceMerge's case). And on a
+// strip that moves as a whole, its still end (rigid then) stays apart from the stretching part.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -67,4 +68,33 @@ TEST_CASE("Slices that only move rigidly are not made stretched", "[stretch-merg
   SequenceStretchMerge s = run(0.0, labels);  // the middle part does not move: its slices rigid
   CHECK(s.merge().empty());
   CHECK(s.kinds().empty());
+}
+
+TEST_CASE("A part that moves rigidly is not merged with a stretching neighbour", "[stretch-merge]") {
+  // The whole strip moves by (0.1, 0.05, 0) a frame, as a captured object carried along: its
+  // still end (x <= 4) is then a rigid cluster. The middle (4 < x <= 8) stretches about x = 4
+  // by 5 % a frame and is one rigid cluster, as when the steps did not see its stretch. One
+  // stretch of the two fits them better than their rigid motions do (the old test merged
+  // them), but far worse than a stretch of the middle alone.
+  const TriangleMesh m = test::grid(8, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : 1;
+  SequenceStretchMerge s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}},
+                         {{0, 0}, {1, 1}}, m.V);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int f = 1; f <= 6; ++f) {
+    std::vector<Eigen::Vector3d> Y(X.size()), D(X.size());
+    for (std::size_t v = 0; v < X.size(); ++v) {
+      const Eigen::Vector3d& x = m.V[v];
+      Y[v] = Eigen::Vector3d(x.x() <= 4 ? x.x() : 4 + (1 + 0.05 * f) * (x.x() - 4), x.y(), x.z()) +
+             f * Eigen::Vector3d(0.1, 0.05, 0.0);
+      D[v] = Y[v] - X[v];
+    }
+    s.add_step(X, D);
+    s.add_frame(Y);
+    X = Y;
+  }
+  CHECK(s.merge().empty());
+  CHECK(s.kinds().empty());
+  CHECK(s.labels() == labels);
 }

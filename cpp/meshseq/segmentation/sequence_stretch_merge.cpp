@@ -44,17 +44,22 @@ void SequenceStretchMerge::add_step(const std::vector<Eigen::Vector3d>& X, const
 
 bool SequenceStretchMerge::passes(const std::vector<FitSums>& a, ClusterKind ka, const std::vector<FitSums>& b,
                                   ClusterKind kb, double& fit, double& gain) {
-  double stretch = 0.0, rigid = 0.0, apart = 0.0;
+  double stretch = 0.0, rigid = 0.0, apart = 0.0, stretched_apart = 0.0;
   for (std::size_t f = 0; f < a.size(); ++f) {
     const FitSums S = a[f] + b[f];
     stretch += fit_stretch(S).sse(S);
     rigid += fit_rigid(S).sse(S);
-    apart += fit_motion(ka, a[f]).sse(a[f]) + fit_motion(kb, b[f]).sse(b[f]);
+    const double own_a = fit_motion(ka, a[f]).sse(a[f]), own_b = fit_motion(kb, b[f]).sse(b[f]);
+    apart += own_a + own_b;
+    // Each apart at its best: its own motion or a stretch of its own.
+    stretched_apart += std::min(own_a, fit_stretch(a[f]).sse(a[f])) + std::min(own_b, fit_stretch(b[f]).sse(b[f]));
   }
   if (a.empty() || !(apart > 0.0) || !(rigid > 0.0)) return false;
   fit = stretch / apart;
   gain = stretch / rigid;
-  return fit <= kStretchMergeFit && gain <= kStretchMergeGain;
+  // (1e-9 apart: the rounding of fits that are exact, as one stretch of slices can be.)
+  return fit <= kStretchMergeFit && gain <= kStretchMergeGain &&
+         stretch <= kStretchMergeApart * stretched_apart + 1e-9 * apart;
 }
 
 std::vector<Merge> SequenceStretchMerge::merge() {

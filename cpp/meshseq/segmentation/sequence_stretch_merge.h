@@ -13,9 +13,15 @@
 //     fit(A, B)  = stretch(A u B) / (own(A) + own(B))   <= kStretchMergeFit
 //     gain(A, B) = stretch(A u B) / rigid(A u B)         <= kStretchMergeGain
 //
+//     apart(A, B) = stretch(A u B) / (best(A) + best(B))     <= kStretchMergeApart
+//
 // in both sums. fit: the one stretch does as well as the two motions (9 parameters against
 // 12). gain: the union is stretched, not rigid (two slices of one rigid part pass the fit
-// test too; the merges of SequenceMerge are theirs). Both sums, because each alone is fooled:
+// test too; the merges of SequenceMerge are theirs). apart: nor does a stretch of each alone
+// do much better (best: the cluster's own motion or a stretch of its own, whichever fits it
+// better); a part that stays still while the whole object moves is rigid, not static, and
+// with the stretching part beside it passes the first two tests (it is fixed, its neighbour
+// moves away along the axis: a coarse stretch of the two). Both sums, because each alone is fooled:
 // over one step the small rotation at a bending joint is partly a stretch along an oblique
 // axis (a shear is a rotation and a stretch), and from frame 0 on, a registered sequence's
 // tracking drifts and bunches vertices up, which a stretch of s < 1 fits (measured on the
@@ -53,6 +59,14 @@ namespace meshseq {
 // gain limit sits between 0.85 and 0.98.
 inline constexpr double kStretchMergeFit = 1.1;
 inline constexpr double kStretchMergeGain = 0.9;
+// apart(A, B) = stretch(A u B) / (best(A) + best(B)), best: the cluster's own motion or a stretch
+// of its own, whichever fits it better. Measured on generated unconstrained tubes (24 noisy,
+// 12 clean, 16 moved or turned as a whole), over the steps, among the pairs the two tests
+// above pass: slices of one stretched part 1.03-1.32; a still part (made rigid by a motion of
+// the whole object, or a static cluster taken as rigid) and the stretched part beside it
+// 1.78-2.09, the stretched part being much better fitted by a stretch of its own. Over the
+// frames the two overlap (1.03-1.16 against 1.27-1.52); the limit sits between 1.32 and 1.78.
+inline constexpr double kStretchMergeApart = 1.5;
 
 class SequenceStretchMerge {
  public:
