@@ -130,10 +130,29 @@ def test_a_part_too_slow_for_the_noise_at_every_step_is_taken_out_of_the_still_c
     sequence (SequenceStatic, dynamic meshes): it is cut off and found stretched."""
     seq = synthetic.articulated_tube(frames=12, parts=4, vertices=4000, noise=0.002, seed=2)
     result = meshseq.segment(seq.frames)
-    moved = result.document["moved_from_static"]
+    moved = result.document["moved_apart"]
     assert moved and all(m["size"] >= result.parameters["min_cluster_vertices"] for m in moved)
     assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
     assert majority_cluster(result, seq, 0)["kind"] == "static"
+    assert majority_cluster(result, seq, 1)["kind"] == "stretched"
+
+
+def test_a_slow_part_inside_a_still_part_carried_along_is_taken_out_of_it():
+    """The same kind of tube (seed 0) carried along by 2.5 % of the diagonal a frame: its still
+    part is then the rigid root, with the stretched part inside it, and there was no static
+    cluster to search (ARI 0.615). Against the root's own rigid motion the stretched part's
+    vertices pass T_static (SequenceStatic on rigid roots where T_transf = T_static): it is cut
+    off and found stretched."""
+    seq = synthetic.articulated_tube(frames=12, parts=4, vertices=4000, noise=0.002, seed=0)
+    V0 = seq.frames[0][0]
+    step = np.array([0.025 * float(np.linalg.norm(V0.max(0) - V0.min(0))), 0.0, 0.0])
+    result = meshseq.segment([(V + k * step, F) for k, (V, F) in enumerate(seq.frames)])
+    assert result.parameters["t_transf"] == result.parameters["t_static"]
+    moved = result.document["moved_apart"]
+    root = majority_cluster(result, seq, 0)
+    assert root["kind"] == "rigid" and root["parent"] is None
+    assert any(m["parent"] == root["id"] for m in moved)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
     assert majority_cluster(result, seq, 1)["kind"] == "stretched"
 
 

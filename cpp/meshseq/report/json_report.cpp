@@ -144,7 +144,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
       << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": [" << w.weakest[0] << ", " << w.weakest[1]
       << "], \"loss\": " << num(w.loss / (d * d)) << "}";
   });
-  list(o, "moved_from_static", seg.moving_pieces(), [&](const MovingPiece& m) {
+  list(o, "moved_apart", seg.moving_pieces(), [&](const MovingPiece& m) {
     o << "{\"parent\": " << m.parent << ", \"piece\": " << m.piece << ", \"first_frame\": " << m.first_frame
       << ", \"size\": " << m.members.size() << "}";
   });

@@ -444,7 +444,7 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
 
 void Segmenter::apply_moving_piece(const std::vector<int>& labels, const MovingPiece& p) {
   if (p.piece != static_cast<int>(records_.size()) || p.parent < 0 || p.parent >= p.piece ||
-      records_[p.parent].kind != ClusterKind::static_)
+      (records_[p.parent].kind != ClusterKind::static_ && records_[p.parent].kind != ClusterKind::rigid))
     throw std::invalid_argument("apply_moving_piece: the piece does not follow this segmentation");
   add_sequence_record(p.piece, ClusterKind::rigid, p.parent, p.first_frame);
   moving_pieces_.push_back(p);

@@ -67,13 +67,19 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
     if (moved > 0) seg.adopt_labels(r.labels());
   };
-  // Slow parts inside static clusters (a dynamic mesh: its positions do not drift); no pass
-  // over the frames when there is no static cluster.
+  // Slow parts inside static clusters, and inside a rigid root where the rigid tolerance is
+  // the noise's (a dynamic mesh: its positions do not drift); no pass over the frames when
+  // there is no cluster to search.
   if (!registered && p.t_static > 0.0) {
     const auto kinds = kinds_of(seg);
     std::vector<int> labels = seg.labels();
-    if (std::any_of(labels.begin(), labels.end(), [&](int l) { return kinds.at(l) == ClusterKind::static_; })) {
-      SequenceStatic still(seg.adjacency(), labels, kinds, X0, p.t_static, min_size);
+    std::set<int> roots;
+    if (p.t_transf <= p.t_static)
+      for (const auto& r : seg.clusters())
+        if (r.parent < 0 && r.kind == ClusterKind::rigid) roots.insert(r.id);
+    if (std::any_of(labels.begin(), labels.end(),
+                    [&](int l) { return kinds.at(l) == ClusterKind::static_ || roots.count(l); })) {
+      SequenceStatic still(seg.adjacency(), labels, kinds, X0, p.t_static, min_size, roots);
       positions([&](const std::vector<Eigen::Vector3d>& X) { still.add_frame(X); });
       tick("still");
       for (auto piece : still.pieces()) {

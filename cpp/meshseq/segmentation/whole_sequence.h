@@ -2,7 +2,8 @@
 // step, the same for the Python module and the C++ executable.
 //
 // 0. SequenceStatic, a dynamic mesh only (one pass over the positions): the regions of a static
-//    cluster that moved away from frame 0 by T_static become rigid clusters
+//    cluster that moved away from frame 0 by T_static, and, where T_transf = T_static, of a
+//    rigid root that moved away from its rigid motion by T_static, become rigid clusters
 //    (Segmenter::apply_moving_piece).
 // 0b. SequenceKinds (one pass over the positions): rigid clusters whose motion since frame 0
 //    never moves them by T_static become static, those a uniaxial stretch explains become
