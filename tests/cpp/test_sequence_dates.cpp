@@ -4,7 +4,8 @@
 // of a, the child's r at those steps is extra / (a sqrt 2): when that exceeds the limit the
 // child is dated from `from` (not before its parent's first step), else it keeps step 3. With
 // `gap`, the columns 4 < x <= 6 are a third cluster (2, moving with 0), so the child does not
-// border its parent.
+// border its parent. A child whose parent is not final, or does not border it, is dated
+// against the final clusters that border it: back as long as it parts from all of them.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -47,18 +48,72 @@ TEST_CASE("A child whose motion parted from its parent's before its cut is dated
 }
 
 TEST_CASE("A child is not dated before its parent's first step", "[dates]") {
-  const auto d = run(3.0 * kError * std::sqrt(2.0), 0, 2);
-  REQUIRE(d.size() == 1);
-  CHECK(d[0].to == 2);
+  // x <= 2 is cluster 2 (first step 0, no parent), the parent of cluster 0 (2 < x <= 4, first
+  // step 2), which moves with it: the parent is not dated back, and its child stops at step 2.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 2 ? 2 : m.V[v].x() <= 4 ? 0 : 1;
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+                  {{0, 2}, {1, 3}, {2, 0}}, {{0, 2}, {1, 0}, {2, -1}}, kError, 1.0);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 5; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    for (std::size_t v = 0; v < X.size(); ++v)
+      if (labels[v] == 1) D[v].z() += 3.0 * kError * std::sqrt(2.0);
+    d.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].to == 2);
 }
 
-TEST_CASE("A difference within the steps' error, or no final parent, keeps the date", "[dates]") {
+TEST_CASE("A difference within the steps' error keeps the date", "[dates]") {
   CHECK(run(0.5 * kError * std::sqrt(2.0), 0, 0).empty());
-  CHECK(run(3.0 * kError * std::sqrt(2.0), 0, 0, 7).empty());  // parent 7 is not a final cluster
-  CHECK(run(3.0 * kError * std::sqrt(2.0), 0, 0, -1).empty());
+  CHECK(run(0.5 * kError * std::sqrt(2.0), 0, 0, 7).empty());  // against its neighbour too
 }
 
-TEST_CASE("A child that does not border its parent keeps its date", "[dates]") {
-  REQUIRE(run(3.0 * kError * std::sqrt(2.0), 0, 0, 0, false).size() == 1);
-  CHECK(run(3.0 * kError * std::sqrt(2.0), 0, 0, 0, true).empty());
+TEST_CASE("Without a final parent, a child is dated against the clusters that border it", "[dates]") {
+  for (int parent : {7, -1}) {  // 7: a cluster the steps replaced (not final); -1: none
+    const auto d = run(3.0 * kError * std::sqrt(2.0), 0, 0, parent);
+    REQUIRE(d.size() == 1);
+    CHECK(d[0].cluster == 1);
+    CHECK(d[0].to == 0);
+  }
+}
+
+TEST_CASE("A child that does not border its parent is dated against its neighbour", "[dates]") {
+  // Cluster 2 lies between the child and its parent and moves with the parent: the child
+  // parts from it, its only neighbour, from step 1 on.
+  const auto d = run(3.0 * kError * std::sqrt(2.0), 1, 0, 0, true);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0].cluster == 1);
+  CHECK(d[0].to == 1);
+}
+
+TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[dates]") {
+  // x <= 4: cluster 0, still-moving base; 4 < x <= 8: cluster 1 (cut at step 3, its parent
+  // replaced), extra motion from step 0; x > 8: cluster 2, with cluster 1's motion at steps 0
+  // and 1, then with cluster 0's. Cluster 1 parts from both only from step 2.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? 1 : 2;
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+                  {{0, 0}, {1, 3}, {2, 0}}, {{0, -1}, {1, 7}, {2, 0}}, kError, 1.0);
+  const double extra = 3.0 * kError * std::sqrt(2.0);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 5; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    for (std::size_t v = 0; v < X.size(); ++v)
+      if (labels[v] == 1 || (labels[v] == 2 && step < 2)) D[v].z() += extra;
+    d.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].to == 2);
 }

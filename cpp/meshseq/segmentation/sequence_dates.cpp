@@ -47,14 +47,25 @@ double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step
 std::vector<DateChange> SequenceDates::dates() {
   std::vector<DateChange> out;
   for (auto& [id, c] : clusters_) {  // by id: parents first
+    // Against its parent when that is final and borders it; else against every final cluster
+    // that borders it (it parted from all of them).
+    std::vector<const Cluster*> against;
+    int lowest = 0;
     const auto p = clusters_.find(c.parent);
-    if (c.parent < 0 || p == clusters_.end() || p->first == id ||
-        !adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)}))
-      continue;
+    if (c.parent >= 0 && p != clusters_.end() && p->first != id &&
+        adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)})) {
+      against.push_back(&p->second);
+      lowest = std::max(p->second.first, 0);
+    } else {
+      for (const auto& [q, cq] : clusters_)
+        if (q != id && adjacent_.count({std::min(id, q), std::max(id, q)})) against.push_back(&cq);
+    }
+    if (against.empty()) continue;
     int to = c.first;
     double least = std::numeric_limits<double>::infinity();
-    for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= std::max(p->second.first, 0); --j) {
-      const double r = ratio(c, p->second, static_cast<std::size_t>(j));
+    for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= lowest; --j) {
+      double r = std::numeric_limits<double>::infinity();
+      for (const Cluster* q : against) r = std::min(r, ratio(c, *q, static_cast<std::size_t>(j)));
       if (!(r > limit_)) break;
       to = j;
       least = std::min(least, r);

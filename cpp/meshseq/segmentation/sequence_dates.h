@@ -15,10 +15,15 @@
 // most the error of its own vertices). Going back from the step before c's first step, as long
 // as r_j > limit and j is not before p's first step, c is dated j. Parents come before their
 // children (a child's id is larger), so a parent dated earlier lets its child go further back.
-// Only a child that borders its parent: a parent's model carried to vertices beyond its
-// neighbours is an extrapolation (a stretch's grows with the distance), and the region around
-// such a child is another cluster (a part cut from the stretched part's cluster together with
-// the part between them would be dated by the stretch it never followed).
+// Only against a parent that borders the child: a parent's model carried to vertices beyond
+// its neighbours is an extrapolation (a stretch's grows with the distance), and the region
+// around such a child is another cluster (a part cut from the stretched part's cluster
+// together with the part between them would be dated by the stretch it never followed). A
+// child whose parent does not border it, or is not final (the steps re-cut a cluster that
+// bends, as a skinned leg does, and replace it: the dynamic horse's final clusters were cut
+// at steps 22-46 from clusters the steps had replaced, though every part gallops from step
+// 0), is dated against the final clusters that border it instead: back as long as its
+// motion parts from every one of them (r_j the smallest over them), down to step 0.
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of, first_of, parent_of (cluster id -> kind, first step, parent id or
@@ -26,7 +31,7 @@
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // dates()       the changes, by cluster id: {cluster, from, to, ratio}, ratio the smallest r_j
-//               over the steps to .. from-1.
+//               over the steps to .. from-1 (and over the neighbours).
 // Memory: per step and cluster one FitSums.
 #pragma once
 #include <map>
@@ -42,7 +47,7 @@ namespace meshseq {
 struct DateChange {
   int cluster;
   int from;      // its first step as the steps made it
-  int to;        // the step its motion parted from its parent's
+  int to;        // the step its motion parted from its parent's (or its neighbours')
   double ratio;  // the smallest r_j over steps to .. from-1 (> limit)
 };
 
