@@ -251,6 +251,28 @@ TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no p
   CHECK(seg.clusters()[other].parent == id);
 }
 
+TEST_CASE("Of two pieces both within t_transf of the previous motion, the closer keeps the id",
+          "[segmenter]") {
+  const TriangleMesh m = strip(10, 2);  // x = 0 .. 10; the right part (x > 2) is the larger
+  Segmenter seg(m, params());
+  const Eigen::Vector3d t(0, 0, 0.5);
+  seg.add_step(m.V, std::vector<Eigen::Vector3d>(m.V.size(), t));  // one rigid cluster
+  const int id = seg.labels()[0];
+  std::vector<Eigen::Vector3d> X = m.V, D(m.V.size());
+  for (auto& x : X) x += t;
+  // Next step, along the strip (no rotation takes it up): x <= 2 goes on with t, off by half
+  // t_transf; x > 2 leaves it by 0.9 t_transf. Both are within t_transf of the previous motion,
+  // but the whole is not rigid within it (its fit leaves x <= 2 off by 1.12 t_transf).
+  for (std::size_t v = 0; v < X.size(); ++v)
+    D[v] = t + Eigen::Vector3d(m.V[v].x() > 2.0 ? 0.9e-3 : -0.5e-3, 0, 0);
+  seg.add_step(X, D);
+  const auto labels = seg.labels();
+  for (std::size_t v = 0; v < X.size(); ++v) CHECK((labels[v] == id) == (m.V[v].x() <= 2.0));
+  const int other = labels.back();
+  CHECK(seg.clusters()[other].first_frame == 1);
+  CHECK(seg.clusters()[other].parent == id);
+}
+
 TEST_CASE("A cluster dated earlier over the sequence moves its record, event and steps", "[segmenter]") {
   // The strip of translate_then_part: the far columns are cut at step 1. Dated from step 0
   // (as SequenceDates would, had they moved apart then), the record and its creation event

@@ -208,10 +208,11 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
     std::vector<Piece> pieces = decompose(adj_, c.members, P, p_);
     // One piece continues the cluster and keeps its id (paper Fig. 3): by preference a
     // piece not too small to stand (min_cluster), of the cluster's kind, that its previous
-    // motion still explains within t_transf; then, of the others of its kind, the one its
-    // previous motion explains best (for a rigid cluster: E_T under it; matching error can
-    // push every piece over t_transf, and the piece whose motion went on is still the
-    // closest); then the largest (its kind change recorded).
+    // motion still explains within t_transf (of a rigid cluster, the one it explains best:
+    // when a change of motion begins, both sides can be within t_transf); then, of the others
+    // of its kind, the one its previous motion explains best (for a rigid cluster: E_T under
+    // it; matching error can push every piece over t_transf, and the piece whose motion went
+    // on is still the closest); then the largest (its kind change recorded).
     int keep = -1, keep_rank = -1;
     double keep_score = 0.0;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -221,10 +222,10 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
                                   : 0.0;
       const bool explained = same && residual <= p_.t_transf;
       const int rank = (pieces[k].members.size() >= min_size ? 4 : 0) + (explained ? 2 : same ? 1 : 0);
-      // Within a rank: the smallest residual for rigid pieces not explained, else the largest.
-      const double score = rank % 4 == 1 && c.kind == ClusterKind::rigid
-                               ? -residual
-                               : static_cast<double>(pieces[k].members.size());
+      // Within a rank: for a rigid cluster the piece of its kind that its previous motion
+      // explains best, else the largest.
+      const double score = same && c.kind == ClusterKind::rigid ? -residual
+                                                                 : static_cast<double>(pieces[k].members.size());
       if (rank > keep_rank || (rank == keep_rank && score > keep_score)) {
         keep = static_cast<int>(k);
         keep_rank = rank;
