@@ -58,6 +58,18 @@ def test_start_frames_follow_the_generator():
         assert majority_cluster(result, seq, part)["first_frame"] == start, f"part {part}"
 
 
+def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
+    """Six parts under noise of 0.05 %: part 2 starts turning at step 2 with the parts beyond it,
+    inside a cluster that also holds a slice of the stretched part; it is cut off at step 4, and
+    that cluster is merged into the stretched one over the sequence. Dated against the cluster
+    its parent went into, part 2 starts at 2 (it was dated 4), as every other part at its own."""
+    seq = synthetic.articulated_tube(frames=20, parts=6, vertices=4000, noise=0.0005, seed=0)
+    result = meshseq.segment(seq.frames)
+    for part, start in enumerate(seq.starts):
+        assert abs(majority_cluster(result, seq, part)["first_frame"] - start) <= 1, f"part {part}"
+    assert majority_cluster(result, seq, 2)["first_frame"] == 2
+
+
 def test_rigid_motion_is_reported(clean_sequence):
     """The recorded per-step rotation of the bending part is the generator's 9 degrees."""
     seq = clean_sequence

@@ -29,6 +29,17 @@ std::map<int, int> parents_of(const Segmenter& seg) {
   for (const auto& r : seg.clusters()) f[r.id] = r.parent;
   return f;
 }
+// Parents as SequenceDates judges a child against them: a parent merged over the sequence
+// stands for the cluster it was merged into, which holds its vertices now.
+std::map<int, int> merged_parents_of(const Segmenter& seg) {
+  std::map<int, int> into;
+  for (const auto& m : seg.merges()) into[m.cluster] = m.into;
+  for (const auto& m : seg.stretch_merges()) into[m.cluster] = m.into;
+  std::map<int, int> f = parents_of(seg);
+  for (auto& [id, parent] : f)
+    for (auto it = into.find(parent); parent >= 0 && it != into.end(); it = into.find(parent)) parent = it->second;
+  return f;
+}
 }  // namespace
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
@@ -140,7 +151,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
-    SequenceDates d(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), parents_of(seg), p.step_error(),
+    SequenceDates d(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), merged_parents_of(seg), p.step_error(),
                     p.merge_limit);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { d.add_step(X, D); });
     tick("dates");
