@@ -70,6 +70,18 @@ def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
     assert majority_cluster(result, seq, 2)["first_frame"] == 2
 
 
+def test_the_side_of_a_sequence_split_that_goes_on_keeps_the_cluster():
+    """Five parts under noise of 0.1 %: the last two move as one from step 6 and the steps never
+    part them; the whole-sequence split cuts part 3 off their cluster at step 8, when part 4
+    starts turning on its own. Part 3 goes on with the motion the two shared, so it keeps the
+    cluster and its step 6, and part 4 is the new cluster of step 8 (they were swapped)."""
+    seq = synthetic.articulated_tube(frames=12, parts=5, vertices=4000, noise=0.001, seed=1)
+    result = meshseq.segment(seq.frames)
+    assert result.document["splits"]
+    for part, start in enumerate(seq.starts):
+        assert majority_cluster(result, seq, part)["first_frame"] == start, f"part {part}"
+
+
 def test_rigid_motion_is_reported(clean_sequence):
     """The recorded per-step rotation of the bending part is the generator's 9 degrees."""
     seq = clean_sequence

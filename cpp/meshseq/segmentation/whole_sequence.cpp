@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "meshseq/fit/horn.h"
 #include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
@@ -39,6 +40,38 @@ std::map<int, int> merged_parents_of(const Segmenter& seg) {
   for (auto& [id, parent] : f)
     for (auto it = into.find(parent); parent >= 0 && it != into.end(); it = into.find(parent)) parent = it->second;
   return f;
+}
+// Which side of a split goes on with the motion its two sides shared before they parted: the
+// one that the rigid motion of both, at the step before the split's first, leaves nearer at
+// that first step (mean squared residual a vertex). True when it is the piece. For a piece cut
+// between two clusters, its sides are the piece and the rest of the cluster it took most from
+// (Split::parent). A split parted from step 0 keeps the search's sides.
+bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPass& steps) {
+  const int k = s.first_frame;
+  if (k <= 0) return false;
+  FitSums both, piece, rest;
+  Eigen::Vector3d c_before = Eigen::Vector3d::Zero(), c_at = Eigen::Vector3d::Zero();
+  int step = 0;
+  steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+    if (step == k - 1 || step == k) {
+      Eigen::Vector3d c;
+      auto S = step_sums_by_label(labels, X, D, c);
+      if (step == k - 1) {
+        both = S[s.piece] + S[s.parent];
+        c_before = c;
+      } else {
+        piece = S[s.piece];
+        rest = S[s.parent];
+        c_at = c;
+      }
+    }
+    ++step;
+  });
+  if (!(both.n > 0.0) || !(piece.n > 0.0) || !(rest.n > 0.0)) return false;
+  // The shared motion in input coordinates, then about step k's centre.
+  Motion m = fit_rigid(both).uncentred(c_before);
+  m.b = m.b + m.L * c_at - c_at;
+  return m.sse(piece) / piece.n < m.sse(rest) / rest.n;
 }
 }  // namespace
 
@@ -144,7 +177,16 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       more = search.end_pass();
     }
     if (!search.split()) break;
-    seg.apply_split(search.labels(), *search.split());
+    std::vector<int> labels = search.labels();
+    if (seg.clusters()[search.split()->parent].kind == ClusterKind::rigid &&
+        piece_goes_on(labels, *search.split(), steps)) {
+      // The piece continues the cluster: the two sides trade labels (the record of the piece,
+      // dated at the split's first step, is the side whose motion changed there).
+      for (int& l : labels)
+        if (l == search.split()->piece) l = search.split()->parent;
+        else if (l == search.split()->parent) l = search.split()->piece;
+    }
+    seg.apply_split(labels, *search.split());
     splits.push_back(*search.split());
     relax();
   }

@@ -20,8 +20,9 @@
 //    (Segmenter::apply_stretch_merges), then the relaxation runs again.
 // 3. PartSplit, at most p.splits splits (-1: while one pays, at most as many as the steps
 //    made clusters): make the new part (cut from one cluster, or from between two) that gains
-//    most when it gains more than the cheapest merge would lose; each is followed by the
-//    relaxation again.
+//    most when it gains more than the cheapest merge would lose (of its two sides, the one
+//    that goes on with the motion they shared keeps the cluster: one more pass over the
+//    steps); each is followed by the relaxation again.
 // 4. The recorded per-step motions are refitted to the final clusters, and frame 0 re-posed
 //    by them (Segmenter::reconstruction_rmse).
 //
