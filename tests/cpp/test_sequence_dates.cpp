@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "meshes.h"
 #include "meshseq/segmentation/sequence_dates.h"
@@ -116,4 +117,53 @@ TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[
   REQUIRE(changes.size() == 1);
   CHECK(changes[0].cluster == 1);
   CHECK(changes[0].to == 2);
+}
+
+namespace {
+// x <= 4: cluster 0 (first step 0), translating by (0, 0, 1) a step. From step 2 the rest (A:
+// 4 < x <= 8, B: x > 8) moves 3 bounds further along z, as one; from step 3 A alone also moves
+// 3 bounds along y, while B goes on. The steps made cluster 1 at step 2 and its child 2 at
+// step 4; `swapped` gives cluster 1 the side that changed (A) and the child B, as a step that
+// cuts the two late can; else cluster 1 is B and the child A.
+std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped) {
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    const bool a = x > 4 && x <= 8;
+    labels[v] = x <= 4 ? 0 : (a == swapped ? 1 : 2);
+  }
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+                  {{0, 0}, {1, 2}, {2, 4}}, {{0, -1}, {1, 0}, {2, 1}}, kError, 1.0);
+  const double extra = 3.0 * kError * std::sqrt(2.0);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 6; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    for (std::size_t v = 0; v < X.size(); ++v) {
+      const double x = m.V[v].x();
+      if (x > 4 && step >= 2) D[v].z() += extra;
+      if (x > 4 && x <= 8 && step >= 3) D[v].y() += extra;
+    }
+    d.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  auto changes = d.dates();
+  return {changes, d.labels()};
+}
+}  // namespace
+
+TEST_CASE("A child dated back that went on with the shared motion trades vertices with its parent", "[dates]") {
+  const TriangleMesh m = test::grid(12, 2);
+  for (bool swapped : {true, false}) {
+    const auto [changes, labels] = chain(swapped);
+    REQUIRE(changes.size() == 1);
+    CHECK(changes[0].cluster == 2);
+    CHECK(changes[0].to == 3);                         // A parted from B at step 3
+    CHECK(changes[0].traded == (swapped ? 1 : -1));    // only the swapped labels trade
+    for (std::size_t v = 0; v < m.V.size(); ++v) {     // either way: B is 1, A (new at 3) is 2
+      const double x = m.V[v].x();
+      CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 2 : 1));
+    }
+  }
 }

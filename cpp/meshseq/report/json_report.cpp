@@ -160,7 +160,9 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   });
   list(o, "dates_over_sequence", seg.date_changes(), [&](const DateChange& c) {
     o << "{\"cluster\": " << c.cluster << ", \"from\": " << c.from << ", \"to\": " << c.to
-      << ", \"ratio\": " << num(c.ratio) << "}";
+      << ", \"ratio\": " << num(c.ratio) << ", \"traded_with\": ";
+    if (c.traded >= 0) o << c.traded; else o << "null";
+    o << "}";
   });
   // Extra members from the caller, spliced into the top-level object.
   std::string extra = r.extra;

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "meshseq/fit/horn.h"
+
 namespace meshseq {
 
 SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
@@ -26,7 +28,32 @@ void SequenceDates::add_step(const std::vector<Eigen::Vector3d>& X, const std::v
     throw std::invalid_argument("SequenceDates: one position and displacement per frame-0 vertex");
   Eigen::Vector3d c;
   auto S = step_sums_by_label(labels_, X, D, c);
+  centres_.push_back(c);
   for (auto& [id, cl] : clusters_) cl.steps.push_back(S[id]);
+}
+
+bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_t j) const {
+  if (j < 1 || j >= c.steps.size()) return false;
+  const FitSums& cj = c.steps[j];
+  const FitSums& pj = p.steps[j];
+  if (!(cj.n > 0.0) || !(pj.n > 0.0)) return false;
+  // The shared motion of step j - 1 in input coordinates, then about step j's centre.
+  Motion m = fit_rigid(c.steps[j - 1] + p.steps[j - 1]).uncentred(centres_[j - 1]);
+  m.b = m.b + m.L * centres_[j] - centres_[j];
+  return m.sse(cj) / cj.n < m.sse(pj) / pj.n;
+}
+
+// The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
+void SequenceDates::trade(int child, int parent) {
+  auto swap_id = [&](int l) { return l == child ? parent : l == parent ? child : l; };
+  for (int& l : labels_) l = swap_id(l);
+  std::set<std::pair<int, int>> adjacent;
+  for (const auto& [a, b] : adjacent_) {
+    const int x = swap_id(a), y = swap_id(b);
+    adjacent.emplace(std::min(x, y), std::max(x, y));
+  }
+  adjacent_ = std::move(adjacent);
+  std::swap(clusters_.at(child).steps, clusters_.at(parent).steps);
 }
 
 double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step) const {
@@ -71,7 +98,14 @@ std::vector<DateChange> SequenceDates::dates() {
       least = std::min(least, r);
     }
     if (to < c.first) {
-      out.push_back(DateChange{id, c.first, to, least});
+      DateChange change{id, c.first, to, least};
+      if (against.size() == 1 && against.front() == &p->second && c.kind == ClusterKind::rigid &&
+          p->second.kind == ClusterKind::rigid && p->second.first < to &&
+          child_goes_on(c, p->second, static_cast<std::size_t>(to))) {
+        trade(id, c.parent);
+        change.traded = c.parent;
+      }
+      out.push_back(change);
       c.first = to;
     }
   }

@@ -30,8 +30,14 @@
 //               -1), error (input units, > 0), limit.
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
-// dates()       the changes, by cluster id: {cluster, from, to, ratio}, ratio the smallest r_j
-//               over the steps to .. from-1 (and over the neighbours).
+// dates()       the changes, by cluster id: {cluster, from, to, ratio, traded}, ratio the
+//               smallest r_j over the steps to .. from-1 (and over the neighbours).
+// labels()      after them: a child dated back against its parent to step j >= 1 trades its
+//               vertices with the parent when it, not the parent, goes on at step j with the
+//               rigid motion the two shared at step j-1 (the side M leaves nearer, mean squared
+//               residual a vertex, as the splits decide): the steps can cut the two only after
+//               the change began, and keep the cluster's id on the side that changed. Both
+//               rigid, and the parent's first step before j.
 // Memory: per step and cluster one FitSums.
 #pragma once
 #include <map>
@@ -49,6 +55,7 @@ struct DateChange {
   int from;      // its first step as the steps made it
   int to;        // the step its motion parted from its parent's (or its neighbours')
   double ratio;  // the smallest r_j over steps to .. from-1 (> limit)
+  int traded = -1;  // the parent it traded vertices with (labels()), -1 none
 };
 
 class SequenceDates {
@@ -57,6 +64,7 @@ class SequenceDates {
                 std::map<int, int> parent_of, double error, double limit);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<DateChange> dates();
+  const std::vector<int>& labels() const { return labels_; }
 
  private:
   struct Cluster {
@@ -66,10 +74,14 @@ class SequenceDates {
     std::vector<FitSums> steps;  // per step, relative to that step's centre
   };
   double ratio(const Cluster& c, const Cluster& p, std::size_t step) const;
+  // Whether c, not p, goes on at step j with the rigid motion the two shared at step j - 1.
+  bool child_goes_on(const Cluster& c, const Cluster& p, std::size_t j) const;
+  void trade(int child, int parent);
 
   std::vector<int> labels_;
   std::set<std::pair<int, int>> adjacent_;
   std::map<int, Cluster> clusters_;
+  std::vector<Eigen::Vector3d> centres_;  // per step: the centre its sums are relative to
   double error_;
   double limit_;
 };

@@ -197,7 +197,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
                     p.merge_limit);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { d.add_step(X, D); });
     tick("dates");
-    seg.apply_dates(d.dates());
+    const auto changes = d.dates();
+    if (std::any_of(changes.begin(), changes.end(), [](const DateChange& c) { return c.traded >= 0; }))
+      seg.adopt_labels(d.labels());
+    seg.apply_dates(changes);
   }
   // The motions of the final clusters, and the reconstruction figure with them, even when
   // nothing changed here: the clusters of the early steps are not the final ones.
