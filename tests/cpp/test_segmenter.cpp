@@ -231,46 +231,40 @@ TEST_CASE("A region cut off because the rest changed its motion keeps the cluste
   for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(labels[v] == (m.V[v].x() >= 36.0 ? far : near));
 }
 
-TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no piece is within t_transf",
-          "[segmenter]") {
-  const TriangleMesh m = strip(10, 2);  // x = 0 .. 10; the right part (x > 3) is the larger
+namespace {
+// A strip of 10 x 2 quads (x = 0 .. 10) translating by t = (0, 0, 0.5) for one step (one rigid
+// cluster), then by t plus `off` on x <= `cut` and `away` on x > `cut` (the larger side): the
+// side x <= cut should keep the cluster's id, and the other side be its child of step 1.
+void check_kept_by_near_side(double cut, const Eigen::Vector3d& off, const Eigen::Vector3d& away) {
+  const TriangleMesh m = strip(10, 2);
   Segmenter seg(m, params());
   const Eigen::Vector3d t(0, 0, 0.5);
-  seg.add_step(m.V, std::vector<Eigen::Vector3d>(m.V.size(), t));  // one rigid cluster
+  seg.add_step(m.V, std::vector<Eigen::Vector3d>(m.V.size(), t));
   const int id = seg.labels()[0];
   std::vector<Eigen::Vector3d> X = m.V, D(m.V.size());
   for (auto& x : X) x += t;
-  // Next step: x <= 3 goes on with t, off by 2 t_transf (matching error); x > 3 leaves it by 10.
-  for (std::size_t v = 0; v < X.size(); ++v)
-    D[v] = t + Eigen::Vector3d(0, m.V[v].x() > 3.0 ? 10e-3 : 2e-3, 0);
+  for (std::size_t v = 0; v < X.size(); ++v) D[v] = t + (m.V[v].x() > cut ? away : off);
   seg.add_step(X, D);
   const auto labels = seg.labels();
-  for (std::size_t v = 0; v < X.size(); ++v) CHECK((labels[v] == id) == (m.V[v].x() <= 3.0));
+  for (std::size_t v = 0; v < X.size(); ++v) CHECK((labels[v] == id) == (m.V[v].x() <= cut));
   const int other = labels.back();
   CHECK(seg.clusters()[other].first_frame == 1);
   CHECK(seg.clusters()[other].parent == id);
 }
+}  // namespace
+
+TEST_CASE("The piece whose motion went on keeps the cluster's id, even when no piece is within t_transf",
+          "[segmenter]") {
+  // x <= 3 goes on with t, off by 2 t_transf (matching error); x > 3 leaves it by 10.
+  check_kept_by_near_side(3.0, Eigen::Vector3d(0, 2e-3, 0), Eigen::Vector3d(0, 10e-3, 0));
+}
 
 TEST_CASE("Of two pieces both within t_transf of the previous motion, the closer keeps the id",
           "[segmenter]") {
-  const TriangleMesh m = strip(10, 2);  // x = 0 .. 10; the right part (x > 2) is the larger
-  Segmenter seg(m, params());
-  const Eigen::Vector3d t(0, 0, 0.5);
-  seg.add_step(m.V, std::vector<Eigen::Vector3d>(m.V.size(), t));  // one rigid cluster
-  const int id = seg.labels()[0];
-  std::vector<Eigen::Vector3d> X = m.V, D(m.V.size());
-  for (auto& x : X) x += t;
-  // Next step, along the strip (no rotation takes it up): x <= 2 goes on with t, off by half
-  // t_transf; x > 2 leaves it by 0.9 t_transf. Both are within t_transf of the previous motion,
-  // but the whole is not rigid within it (its fit leaves x <= 2 off by 1.12 t_transf).
-  for (std::size_t v = 0; v < X.size(); ++v)
-    D[v] = t + Eigen::Vector3d(m.V[v].x() > 2.0 ? 0.9e-3 : -0.5e-3, 0, 0);
-  seg.add_step(X, D);
-  const auto labels = seg.labels();
-  for (std::size_t v = 0; v < X.size(); ++v) CHECK((labels[v] == id) == (m.V[v].x() <= 2.0));
-  const int other = labels.back();
-  CHECK(seg.clusters()[other].first_frame == 1);
-  CHECK(seg.clusters()[other].parent == id);
+  // Along the strip (no rotation takes it up): x <= 2 goes on with t, off by half t_transf;
+  // x > 2 leaves it by 0.9 t_transf. Both are within t_transf of the previous motion, but the
+  // whole is not rigid within it (its fit leaves x <= 2 off by 1.12 t_transf).
+  check_kept_by_near_side(2.0, Eigen::Vector3d(-0.5e-3, 0, 0), Eigen::Vector3d(0.9e-3, 0, 0));
 }
 
 TEST_CASE("A cluster dated earlier over the sequence moves its record, event and steps", "[segmenter]") {

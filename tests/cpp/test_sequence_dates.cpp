@@ -20,6 +20,18 @@ using namespace meshseq;
 namespace {
 constexpr double kError = 0.02;
 
+// `steps` steps of the strip m: every vertex translates by (0, 0, 1) a step, plus extra(v, step).
+template <class Extra>
+void feed(SequenceDates& d, const TriangleMesh& m, int steps, Extra extra) {
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < steps; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    for (std::size_t v = 0; v < X.size(); ++v) D[v] += extra(v, step);
+    d.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+}
+
 std::vector<DateChange> run(double extra, int from, int parent_first, int parent = 0, bool gap = false) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
@@ -27,14 +39,9 @@ std::vector<DateChange> run(double extra, int from, int parent_first, int parent
   SequenceDates d(Adjacency(m.V.size(), m.F), labels,
                   {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
                   {{0, parent_first}, {1, 3}, {2, 0}}, {{0, -1}, {1, parent}, {2, -1}}, kError, 1.0);
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 5; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    for (std::size_t v = 0; v < X.size(); ++v)
-      if (labels[v] == 1 && step >= from) D[v].z() += extra;
-    d.add_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  feed(d, m, 5, [&](std::size_t v, int step) {
+    return Eigen::Vector3d(0, 0, labels[v] == 1 && step >= from ? extra : 0.0);
+  });
   return d.dates();
 }
 }  // namespace
@@ -57,14 +64,9 @@ TEST_CASE("A child is not dated before its parent's first step", "[dates]") {
   SequenceDates d(Adjacency(m.V.size(), m.F), labels,
                   {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
                   {{0, 2}, {1, 3}, {2, 0}}, {{0, 2}, {1, 0}, {2, -1}}, kError, 1.0);
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 5; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    for (std::size_t v = 0; v < X.size(); ++v)
-      if (labels[v] == 1) D[v].z() += 3.0 * kError * std::sqrt(2.0);
-    d.add_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  feed(d, m, 5, [&](std::size_t v, int) {
+    return Eigen::Vector3d(0, 0, labels[v] == 1 ? 3.0 * kError * std::sqrt(2.0) : 0.0);
+  });
   const auto changes = d.dates();
   REQUIRE(changes.size() == 1);
   CHECK(changes[0].cluster == 1);
@@ -105,14 +107,9 @@ TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[
                   {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
                   {{0, 0}, {1, 3}, {2, 0}}, {{0, -1}, {1, 7}, {2, 0}}, kError, 1.0);
   const double extra = 3.0 * kError * std::sqrt(2.0);
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 5; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    for (std::size_t v = 0; v < X.size(); ++v)
-      if (labels[v] == 1 || (labels[v] == 2 && step < 2)) D[v].z() += extra;
-    d.add_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  feed(d, m, 5, [&](std::size_t v, int step) {
+    return Eigen::Vector3d(0, 0, labels[v] == 1 || (labels[v] == 2 && step < 2) ? extra : 0.0);
+  });
   const auto changes = d.dates();
   REQUIRE(changes.size() == 1);
   CHECK(changes[0].cluster == 1);
@@ -137,17 +134,10 @@ std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped) {
                   {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
                   {{0, 0}, {1, 2}, {2, 4}}, {{0, -1}, {1, 0}, {2, 1}}, kError, 1.0);
   const double extra = 3.0 * kError * std::sqrt(2.0);
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 6; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    for (std::size_t v = 0; v < X.size(); ++v) {
-      const double x = m.V[v].x();
-      if (x > 4 && step >= 2) D[v].z() += extra;
-      if (x > 4 && x <= 8 && step >= 3) D[v].y() += extra;
-    }
-    d.add_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  feed(d, m, 6, [&](std::size_t v, int step) {
+    const double x = m.V[v].x();
+    return Eigen::Vector3d(0, x > 4 && x <= 8 && step >= 3 ? extra : 0.0, x > 4 && step >= 2 ? extra : 0.0);
+  });
   auto changes = d.dates();
   return {changes, d.labels()};
 }
