@@ -120,9 +120,9 @@ namespace {
 // x <= 4: cluster 0 (first step 0), translating by (0, 0, 1) a step. From step 2 the rest (A:
 // 4 < x <= 8, B: x > 8) moves 3 bounds further along z, as one; from step 3 A alone also moves
 // 3 bounds along y, while B goes on. The steps made cluster 1 at step 2 and its child 2 at
-// step 4; `swapped` gives cluster 1 the side that changed (A) and the child B, as a step that
-// cuts the two late can; else cluster 1 is B and the child A.
-std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped) {
+// `child_first` (4: late, or 3: at the change); `swapped` gives cluster 1 the side that changed
+// (A) and the child B, as the steps can; else cluster 1 is B and the child A.
+std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped, int child_first = 4) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) {
@@ -132,7 +132,7 @@ std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped) {
   }
   SequenceDates d(Adjacency(m.V.size(), m.F), labels,
                   {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
-                  {{0, 0}, {1, 2}, {2, 4}}, {{0, -1}, {1, 0}, {2, 1}}, kError, 1.0);
+                  {{0, 0}, {1, 2}, {2, child_first}}, {{0, -1}, {1, 0}, {2, 1}}, kError, 1.0);
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 6, [&](std::size_t v, int step) {
     const double x = m.V[v].x();
@@ -156,4 +156,19 @@ TEST_CASE("A child dated back that went on with the shared motion trades vertice
       CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 2 : 1));
     }
   }
+}
+
+TEST_CASE("A child cut at the change that went on with the shared motion trades too", "[dates]") {
+  const TriangleMesh m = test::grid(12, 2);
+  const auto [changes, labels] = chain(true, 3);  // cut at step 3: nothing to date back
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 2);
+  CHECK(changes[0].from == 3);
+  CHECK(changes[0].to == 3);
+  CHECK(changes[0].traded == 1);
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 2 : 1));
+  }
+  CHECK(chain(false, 3).first.empty());  // the right sides: nothing to do
 }

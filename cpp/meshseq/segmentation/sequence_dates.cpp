@@ -40,7 +40,10 @@ bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_
   // The shared motion of step j - 1 in input coordinates, then about step j's centre.
   Motion m = fit_rigid(c.steps[j - 1] + p.steps[j - 1]).uncentred(centres_[j - 1]);
   m.b = m.b + m.L * centres_[j] - centres_[j];
-  return m.sse(cj) / cj.n < m.sse(pj) / pj.n;
+  // The parent's side must have left the shared motion by more than a step's error, and the
+  // child's side stayed at least twice as near (two sides that both went on do not trade).
+  const double child = m.sse(cj) / cj.n, parent = m.sse(pj) / pj.n;
+  return parent > error_ * error_ && child < 0.5 * parent;
 }
 
 // The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
@@ -97,11 +100,15 @@ std::vector<DateChange> SequenceDates::dates() {
       to = j;
       least = std::min(least, r);
     }
-    if (to < c.first) {
-      DateChange change{id, c.first, to, least};
-      if (against.size() == 1 && against.front() == &p->second && c.kind == ClusterKind::rigid &&
-          p->second.kind == ClusterKind::rigid && p->second.first < to &&
-          child_goes_on(c, p->second, static_cast<std::size_t>(to))) {
+    // The side that went on with the motion the two shared (at the step before `to` they
+    // moved alike) keeps the parent: a child that did, dated back or not, trades vertices.
+    const bool trades = against.size() == 1 && against.front() == &p->second && c.kind == ClusterKind::rigid &&
+                        p->second.kind == ClusterKind::rigid && p->second.first < to &&
+                        !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
+                        child_goes_on(c, p->second, static_cast<std::size_t>(to));
+    if (to < c.first || trades) {
+      DateChange change{id, c.first, to, to < c.first ? least : 0.0};
+      if (trades) {
         trade(id, c.parent);
         change.traded = c.parent;
       }

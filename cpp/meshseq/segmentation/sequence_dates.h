@@ -32,12 +32,14 @@
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // dates()       the changes, by cluster id: {cluster, from, to, ratio, traded}, ratio the
 //               smallest r_j over the steps to .. from-1 (and over the neighbours).
-// labels()      after them: a child dated back against its parent to step j >= 1 trades its
-//               vertices with the parent when it, not the parent, goes on at step j with the
-//               rigid motion the two shared at step j-1 (the side M leaves nearer, mean squared
-//               residual a vertex, as the splits decide): the steps can cut the two only after
-//               the change began, and keep the cluster's id on the side that changed. Both
-//               rigid, and the parent's first step before j.
+// labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
+//               at which it moved with its parent trades its vertices with the parent when it,
+//               not the parent, goes on at step j with the rigid motion the two shared at step
+//               j-1 (the side M leaves nearer, mean squared residual a vertex at most half the
+//               other's, which is over the step error squared): the steps can cut the two only
+//               after the change began, and keep the cluster's id on the side that changed.
+//               Both rigid, and the parent's first step before j; an entry with from = to
+//               when it only traded.
 // Memory: per step and cluster one FitSums.
 #pragma once
 #include <map>

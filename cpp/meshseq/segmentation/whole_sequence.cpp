@@ -43,7 +43,8 @@ std::map<int, int> merged_parents_of(const Segmenter& seg) {
 }
 // Which side of a split goes on with the motion its two sides shared before they parted: the
 // one that the rigid motion of both, at the step before the split's first, leaves nearer at
-// that first step (mean squared residual a vertex). True when it is the piece. For a piece cut
+// that first step (mean squared residual a vertex, at most half the other's). True when it is
+// the piece. For a piece cut
 // between two clusters, its sides are the piece and the rest of the cluster it took most from
 // (Split::parent). A split parted from step 0 keeps the search's sides.
 bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPass& steps) {
@@ -71,7 +72,7 @@ bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPa
   // The shared motion in input coordinates, then about step k's centre.
   Motion m = fit_rigid(both).uncentred(c_before);
   m.b = m.b + m.L * c_at - c_at;
-  return m.sse(piece) / piece.n < m.sse(rest) / rest.n;
+  return m.sse(piece) / piece.n < 0.5 * (m.sse(rest) / rest.n);  // clearly nearer: not a tie
 }
 }  // namespace
 
