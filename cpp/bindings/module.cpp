@@ -150,6 +150,7 @@ PYBIND11_MODULE(_core, mod) {
         r.thresholds.samples = static_cast<std::size_t>(get("samples"));
         r.thresholds.moving_samples = static_cast<std::size_t>(get("moving_samples"));
         r.thresholds.temporal = get("temporal");
+        r.thresholds.temporal_plain = get("temporal_plain");
         r.thresholds.temporal_samples = static_cast<std::size_t>(get("temporal_samples"));
         r.thresholds.registered = get("registered") != 0.0;
         r.extra = extra;
@@ -368,6 +369,7 @@ PYBIND11_MODULE(_core, mod) {
         d["samples"] = r.samples;
         d["moving_samples"] = r.moving_samples;
         d["temporal"] = r.temporal;
+        d["temporal_plain"] = r.temporal_plain;
         d["temporal_samples"] = r.temporal_samples;
         d["registered"] = r.registered;
         return d;

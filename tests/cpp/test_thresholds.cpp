@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "meshes.h"
@@ -66,6 +67,7 @@ TEST_CASE("A registered sequence's error, independent between pairs, sets t_stat
   CHECK(t.noise == Approx(0.0).margin(1e-12));
   // The median of |e_i - e_(i-1)| for Gaussian e of sigma per coordinate: 1.538 sqrt 2 sigma.
   CHECK(t.temporal == Approx(1.538 * std::sqrt(2.0) * sigma).epsilon(0.1));
+  CHECK(t.temporal_plain == 0.0);  // no turn to take out
   CHECK(t.t_static == Approx(1.285 * t.temporal));
   // ... so that about 95 % of the still steps pass the static test.
   const double passed =
@@ -74,6 +76,29 @@ TEST_CASE("A registered sequence's error, independent between pairs, sets t_stat
   CHECK(passed > 0.90);
   CHECK(passed < 0.99);
   CHECK(t.t_transf >= t.t_static);
+}
+
+TEST_CASE("A registered object turning as a whole reads the error, not the turn", "[thresholds]") {
+  // The grid of the case above turns by 20 degrees a step about z through its centre, with the
+  // same error: |D_i - D_(i-1)| reads the turn (2 sin 10 degrees |D|, |D| up to 5 against an
+  // error of 0.01); the turned difference reads the error.
+  const TriangleMesh m = test::grid(20, 20);
+  std::mt19937_64 rng(5);
+  const double sigma = 0.01;
+  const Eigen::Vector3d centre(10, 10, 0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ThresholdEstimator est(m, /*registered=*/true);
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 400; ++step) {
+    auto D = shifted(m.V.size(), rng, sigma);
+    for (std::size_t v = 0; v < X.size(); ++v) D[v] += centre + R * (X[v] - centre) - X[v];
+    est.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] = centre + R * (X[v] - centre);  // the true path
+  }
+  const Thresholds t = est.estimate();
+  CHECK(t.temporal_plain > 50.0 * sigma);
+  CHECK(t.temporal == Approx(1.538 * std::sqrt(2.0) * sigma).epsilon(0.15));
+  CHECK(t.t_static == Approx(1.285 * t.temporal));
 }
 
 TEST_CASE("The noise factor is the Maxwell level passed once in N vertex-steps", "[thresholds]") {

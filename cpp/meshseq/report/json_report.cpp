@@ -83,10 +83,14 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
                           " x diagonal over " + std::to_string(t.samples) + " samples; c = " + num(t.noise_factor) +
                           ": the level a still vertex passes once in " + num(t.vertex_steps) +
                           " vertex-steps under Gaussian noise" +
-                          (t.registered ? "; temporal = median |D_i - D_(i-1)| of a tracked vertex = " +
-                                              num(t.temporal / d) + " x diagonal over " +
-                                              std::to_string(t.temporal_samples) + " samples"
-                                        : std::string()))
+                          (!t.registered ? std::string()
+                           : t.temporal_plain > 0.0
+                               ? "; temporal = median |D_i - R_i D_(i-1)| of a tracked vertex, R_i the whole "
+                                 "sample's turn at step i = " + num(t.temporal / d) + " x diagonal over " +
+                                     std::to_string(t.temporal_samples) + " samples (under half the plain |D_i - "
+                                     "D_(i-1)|, " + num(t.temporal_plain / d) + " x diagonal: the object turns as a whole)"
+                               : "; temporal = median |D_i - D_(i-1)| of a tracked vertex = " + num(t.temporal / d) +
+                                     " x diagonal over " + std::to_string(t.temporal_samples) + " samples"))
             : std::string("null"))
     << ",\n";
   o << "      \"t_transf\": "

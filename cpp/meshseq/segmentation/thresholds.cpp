@@ -58,6 +58,15 @@ double ThresholdEstimator::noise_factor(double vertex_steps, double inv_valence)
 
 void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
   ++steps_;
+  // The turn of the whole sample at this step (registered: `turned`), about one sample vertex
+  // to keep the sums well conditioned.
+  Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+  if (registered_ && !previous_.empty() && sample_.size() >= 3) {
+    FitSums G;
+    const Eigen::Vector3d c = X[sample_.front()];
+    for (int v : sample_) G.add(X[v] - c, X[v] - c + D[v]);
+    turn = fit_rigid(G).R;
+  }
   for (std::size_t k = 0; k < sample_.size(); ++k) {
     const int v = sample_[k];
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -83,6 +92,7 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
     s.ring_max = 0.0;
     for (std::size_t j = 0; j < x.size(); ++j) s.ring_max = std::max(s.ring_max, (m.apply(x[j]) - y[j]).norm());
     s.temporal = registered_ && !previous_.empty() ? (D[v] - previous_[k]).norm() : -1.0;
+    s.turned = registered_ && !previous_.empty() ? (D[v] - turn * previous_[k]).norm() : -1.0;
     // Reservoir sampling keeps the pool bounded however long the sequence.
     ++seen_;
     if (pool_.size() < cap_) {
@@ -108,11 +118,19 @@ Thresholds ThresholdEstimator::estimate() const {
   for (const auto& s : pool_) noise.push_back(s.noise);
   t.noise = quantile(noise, 0.5);
   t.registered = registered_;
-  std::vector<double> temporal;
+  std::vector<double> temporal, turned;
   for (const auto& s : pool_)
-    if (s.temporal >= 0.0) temporal.push_back(s.temporal);
+    if (s.temporal >= 0.0) {
+      temporal.push_back(s.temporal);
+      turned.push_back(s.turned);
+    }
   t.temporal_samples = temporal.size();
   t.temporal = quantile(temporal, 0.5);
+  const double turned_median = quantile(turned, 0.5);
+  if (turned_median < 0.5 * t.temporal) {
+    t.temporal_plain = t.temporal;
+    t.temporal = turned_median;
+  }
   t.vertex_steps = static_cast<double>(vertices_) * static_cast<double>(std::max<std::size_t>(steps_, 1));
   t.noise_factor = noise_factor(t.vertex_steps, inv_valence_);
   t.sigma = t.noise / (noise_over_sigma_d(inv_valence_) * std::sqrt(2.0));  // sigma_D = sqrt 2 sigma

@@ -27,6 +27,12 @@
 //   temporal median over samples and consecutive steps of |D_i - D_(i-1)| of a tracked
 //            vertex: about sqrt 2 x the typical error, plus how much the motion changes
 //            from one step to the next;
+//   turned   the same median of |D_i - R_i D_(i-1)|, R_i the rotation of the whole sample's
+//            rigid fit at step i: an object that turns as a whole by R a step has
+//            D_i = R D_(i-1), which the plain difference reads as 2 sin(angle / 2) |D| of
+//            change. Used as temporal when it is under half the plain median (the turn then
+//            dominates the reading; `temporal_plain` keeps the plain one); otherwise the two
+//            read the same error and the plain one stays (measured on every sequence above).
 //   t_static = max(c noise, 1.285 temporal, 1e-5 diag): 1.285 temporal is the 95th
 //            percentile of the error's length when it is Gaussian (the median of the
 //            difference of two such errors is 1.285 times smaller), so that 95 % of the
@@ -53,6 +59,7 @@ struct Thresholds {
   double vertex_steps = 0.0;  // N above
   double ring_p90 = 0.0;
   double temporal = 0.0;  // registered sequences only (0 otherwise)
+  double temporal_plain = 0.0;  // the plain median when the turned one replaced it (else 0)
   double diag = 0.0;
   std::size_t samples = 0;         // (vertex, step) samples behind noise
   std::size_t moving_samples = 0;  // of them, moving: behind ring_p90
@@ -75,6 +82,7 @@ class ThresholdEstimator {
     double motion;    // |D_v|
     double ring_max;  // largest residual of the rigid fit of the 2-ring
     double temporal;  // |D_v - D_v of the step before| (registered, steps > 0), else -1
+    double turned;    // |D_v - R D_v of the step before|, R the whole sample's turn, else -1
   };
   Adjacency adj_;
   double diag_;
