@@ -2,6 +2,7 @@
 #pragma once
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "meshseq/fit/centred_points.h"
@@ -45,6 +46,18 @@ FitSums sums_of(const Indices& idx, const StepPoints& P) {
   FitSums S;
   for (auto v : idx) S.add(P.X[v], P.Y[v]);
   return S;
+}
+
+// How far the rigid motion two sides of a cluster shared at one step (their sums `before`,
+// relative to centre `c_before`) leaves each side at the next step (`a`, `b`, relative to
+// `c_at`): the mean squared residual a vertex of each. The side left nearer went on with the
+// motion; the other changed (the splits and SequenceDates decide by it).
+inline std::pair<double, double> shared_motion_residuals(const FitSums& before, const Eigen::Vector3d& c_before,
+                                                         const FitSums& a, const FitSums& b,
+                                                         const Eigen::Vector3d& c_at) {
+  Motion m = fit_rigid(before).uncentred(c_before);  // in input coordinates ...
+  m.b = m.b + m.L * c_at - c_at;                     // ... then about c_at
+  return {a.n > 0.0 ? m.sse(a) / a.n : 0.0, b.n > 0.0 ? m.sse(b) / b.n : 0.0};
 }
 
 // One step's fit sums of every label's vertices: X[v] - c -> X[v] + D[v] - c, c the step's

@@ -37,12 +37,10 @@ bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_
   const FitSums& cj = c.steps[j];
   const FitSums& pj = p.steps[j];
   if (!(cj.n > 0.0) || !(pj.n > 0.0)) return false;
-  // The shared motion of step j - 1 in input coordinates, then about step j's centre.
-  Motion m = fit_rigid(c.steps[j - 1] + p.steps[j - 1]).uncentred(centres_[j - 1]);
-  m.b = m.b + m.L * centres_[j] - centres_[j];
   // The parent's side must have left the shared motion by more than a step's error, and the
   // child's side stayed at least twice as near (two sides that both went on do not trade).
-  const double child = m.sse(cj) / cj.n, parent = m.sse(pj) / pj.n;
+  const auto [child, parent] =
+      shared_motion_residuals(c.steps[j - 1] + p.steps[j - 1], centres_[j - 1], cj, pj, centres_[j]);
   return parent > error_ * error_ && child < 0.5 * parent;
 }
 

@@ -69,10 +69,8 @@ bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPa
     ++step;
   });
   if (!(both.n > 0.0) || !(piece.n > 0.0) || !(rest.n > 0.0)) return false;
-  // The shared motion in input coordinates, then about step k's centre.
-  Motion m = fit_rigid(both).uncentred(c_before);
-  m.b = m.b + m.L * c_at - c_at;
-  return m.sse(piece) / piece.n < 0.5 * (m.sse(rest) / rest.n);  // clearly nearer: not a tie
+  const auto [to_piece, to_rest] = shared_motion_residuals(both, c_before, piece, rest, c_at);
+  return to_piece < 0.5 * to_rest;  // clearly nearer: not a tie
 }
 }  // namespace
 
