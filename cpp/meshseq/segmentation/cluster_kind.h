@@ -60,6 +60,13 @@ inline std::pair<double, double> shared_motion_residuals(const FitSums& before, 
   return {a.n > 0.0 ? m.sse(a) / a.n : 0.0, b.n > 0.0 ? m.sse(b) / b.n : 0.0};
 }
 
+// Two clusters trade their vertices: every label a becomes b and every b becomes a.
+inline void trade_labels(std::vector<int>& labels, int a, int b) {
+  for (int& l : labels)
+    if (l == a) l = b;
+    else if (l == b) l = a;
+}
+
 // One step's fit sums of every label's vertices: X[v] - c -> X[v] + D[v] - c, c the step's
 // centroid (returned), so that the centred moments keep their precision (fit_sums.h). The
 // whole-sequence stages (SequenceMerge, SequenceStretchMerge, SequenceDates) keep these per step.

@@ -46,8 +46,8 @@ bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_
 
 // The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
 void SequenceDates::trade(int child, int parent) {
+  trade_labels(labels_, child, parent);
   auto swap_id = [&](int l) { return l == child ? parent : l == parent ? child : l; };
-  for (int& l : labels_) l = swap_id(l);
   std::set<std::pair<int, int>> adjacent;
   for (const auto& [a, b] : adjacent_) {
     const int x = swap_id(a), y = swap_id(b);
@@ -80,8 +80,9 @@ std::vector<DateChange> SequenceDates::dates() {
     std::vector<const Cluster*> against;
     int lowest = 0;
     const auto p = clusters_.find(c.parent);
-    if (c.parent >= 0 && p != clusters_.end() && p->first != id &&
-        adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)})) {
+    const bool by_parent = c.parent >= 0 && p != clusters_.end() && p->first != id &&
+                           adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)});
+    if (by_parent) {
       against.push_back(&p->second);
       lowest = std::max(p->second.first, 0);
     } else {
@@ -100,7 +101,7 @@ std::vector<DateChange> SequenceDates::dates() {
     }
     // The side that went on with the motion the two shared (at the step before `to` they
     // moved alike) keeps the parent: a child that did, dated back or not, trades vertices.
-    const bool trades = against.size() == 1 && against.front() == &p->second && c.kind == ClusterKind::rigid &&
+    const bool trades = by_parent && c.kind == ClusterKind::rigid &&
                         p->second.kind == ClusterKind::rigid && p->second.first < to &&
                         !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
                         child_goes_on(c, p->second, static_cast<std::size_t>(to));

@@ -66,7 +66,7 @@ class SequenceStatic {
  private:
   Adjacency adj_;  // a copy, as SequenceMerge keeps
   std::vector<int> labels_;
-  std::vector<char> still_;   // per vertex: in a static cluster (or a rigid one searched)
+  std::vector<char> still_;   // per vertex: in a static cluster (the rigid ones: rigid_)
   std::vector<int> passed_;   // per vertex: the first frame its displacement passed t_static, -1 none
   std::vector<Eigen::Vector3d> X0_;
   double t_static_;

@@ -44,9 +44,9 @@ std::map<int, int> merged_parents_of(const Segmenter& seg) {
 // Which side of a split goes on with the motion its two sides shared before they parted: the
 // one that the rigid motion of both, at the step before the split's first, leaves nearer at
 // that first step (mean squared residual a vertex, at most half the other's). True when it is
-// the piece. For a piece cut
-// between two clusters, its sides are the piece and the rest of the cluster it took most from
-// (Split::parent). A split parted from step 0 keeps the search's sides.
+// the piece. For a piece cut between two clusters, its sides are the piece and the rest of the
+// cluster it took most from (Split::parent). A split parted from step 0 keeps the search's
+// sides.
 bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPass& steps) {
   const int k = s.first_frame;
   if (k <= 0) return false;
@@ -181,9 +181,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
         piece_goes_on(labels, *search.split(), steps)) {
       // The piece continues the cluster: the two sides trade labels (the record of the piece,
       // dated at the split's first step, is the side whose motion changed there).
-      for (int& l : labels)
-        if (l == search.split()->piece) l = search.split()->parent;
-        else if (l == search.split()->parent) l = search.split()->piece;
+      trade_labels(labels, search.split()->piece, search.split()->parent);
     }
     seg.apply_split(labels, *search.split());
     splits.push_back(*search.split());
