@@ -120,3 +120,17 @@ def test_polygons_are_triangulated(tmp_path):
     p.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nf 1 2 3 4\nf 2 5 6 3\n")
     V, F = meshseq.read_mesh(p)
     assert F.shape == (4, 3)
+
+
+def test_a_stride_is_a_whole_number_and_needs_a_dynamic_mesh(clean_sequence, obj_sequence, tmp_path):
+    import meshseq
+
+    frames = clean_sequence.frames[:4]
+    with pytest.raises(ValueError, match="stride must be"):
+        meshseq.segment(frames, stride=0)
+    with pytest.raises(ValueError, match="stride needs a dynamic mesh"):
+        meshseq.segment(frames, matching="cpd", stride=2)  # refused before any registration
+    proc = subprocess.run(["meshseq-segment", str(obj_sequence), "-o", str(tmp_path / "o"), "--stride", "0"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "--stride must be" in proc.stderr
+    assert not (tmp_path / "o").exists()

@@ -137,3 +137,16 @@ def test_reconstruction_figure_is_the_reported_motions_replayed():
         count += len(X)
     diag = np.linalg.norm(V[0].max(0) - V[0].min(0))
     assert np.sqrt(sq / count) / diag == pytest.approx(doc["reconstruction_rmse"], rel=1e-4)
+
+
+def test_cpp_executable_takes_the_same_stride(tmp_path, obj_sequence):
+    proc = subprocess.run(["meshseq-segment", str(obj_sequence), "-o", str(tmp_path / "c"), "--quiet",
+                           "--stride", "2"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    cpp = json.loads((tmp_path / "c" / "segmentation.json").read_text())
+    py = meshseq.segment(str(obj_sequence), stride=2)
+    assert cpp["parameters"]["stride"] == py.parameters["stride"] == 2
+    assert cpp["final_clusters"] == py.final_clusters
+    assert [c["first_frame"] for c in cpp["clusters"]] == [c["first_frame"] for c in py.clusters]
+    assert {m["frame"] for c in py.clusters for m in c["motions"]} <= {0, 2, 4}  # frames 0, 2, 4 and 5
+    assert len(list((tmp_path / "c" / "frames").glob("*.ply"))) == 6  # every frame is written

@@ -141,7 +141,8 @@ def test_slow_stretch_under_noise_is_found_over_the_sequence():
     assert c["id"] in changed
     merged = {m["cluster"] for m in result.document["merges"] if m["into"] == c["id"]}
     assert set(changed) - {c["id"]} <= merged
-    steps_only = meshseq.segment(seq.frames, relax_rounds=0, merge_limit=0, splits=0)
+    # The steps of every frame (a stride of 2 lets the steps see the stretch themselves).
+    steps_only = meshseq.segment(seq.frames, relax_rounds=0, merge_limit=0, splits=0, stride=1)
     assert majority_cluster(steps_only, seq, 1)["kind"] == "rigid"
     for part in (2, 3, 4):
         assert majority_cluster(result, seq, part)["kind"] == "rigid"
@@ -192,3 +193,38 @@ def test_late_joint_under_noise_is_cut_by_the_noise_test():
     given = meshseq.segment(seq.frames, t_static=result.parameters["t_static"],
                             t_transf=result.parameters["t_transf"], absolute=True)
     assert given.final_clusters == result.final_clusters
+
+
+# A long sequence of small noisy steps: 120 frames whose parts stretch by 0.4 % and turn by
+# 1.2 degrees a frame, with noise of 0.05 % of the diagonal; per step most of the motion is
+# under the thresholds the noise sets.
+SLOW = dict(frames=120, vertices=3000, stretch_rate=0.004, angle_step=np.radians(1.2), noise=0.0005)
+
+
+def test_a_long_sequence_of_small_noisy_steps_is_segmented_on_longer_steps():
+    from meshseq.segmentation.stride import stride_frames
+
+    seq = synthetic.articulated_tube(seed=0, **SLOW)
+    every = meshseq.segment(seq.frames, stride=1)
+    assert meshseq.adjusted_rand_index(every.labels[0], seq.parts) < 0.9  # the steps miss parts
+    result = meshseq.segment(seq.frames)
+    k = result.parameters["stride"]
+    assert k > 1
+    assert result.parameters["derived"]["stride"].startswith(f"{k}: ")
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    for part, kind in enumerate(seq.kinds):
+        assert majority_cluster(result, seq, part)["kind"] == kind, f"part {part}"
+    # Labels for every frame; steps given as the input frames they start at.
+    assert len(result.labels) == len(seq.frames)
+    kept = set(stride_frames(len(seq.frames), k))
+    for c in result.clusters:
+        assert c["first_frame"] in kept and c["last_frame"] in kept
+        assert all(m["frame"] in kept for m in c["motions"])
+
+
+def test_sequences_whose_steps_see_their_motion_keep_every_frame(clean_sequence):
+    """The clean tube (every part moves by far more than T_static at a step) and the noisy
+    ones of the tests above keep stride 1."""
+    assert meshseq.segment(clean_sequence.frames).parameters["stride"] == 1
+    seq = synthetic.articulated_tube(frames=12, vertices=4000, seed=0, **NOISY)
+    assert meshseq.segment(seq.frames).parameters["stride"] == 1

@@ -132,8 +132,12 @@ PYBIND11_MODULE(_core, mod) {
       "segmentation_json",
       [](const Segmenter& seg, const std::vector<std::size_t>& vertex_counts, const std::vector<std::string>& inputs,
          double diag, bool t_static_derived, bool t_transf_derived, const py::dict& thresholds,
-         const std::string& extra) {
+         const std::string& extra, int stride, const std::string& stride_derived,
+         const std::vector<int>& step_frames) {
         Report r;
+        r.stride = stride;
+        r.stride_derived = stride_derived;
+        r.step_frames = step_frames;
         r.vertex_counts = vertex_counts;
         r.inputs = inputs;
         r.diag = diag;
@@ -157,8 +161,10 @@ PYBIND11_MODULE(_core, mod) {
         return segmentation_json(seg, r);
       },
       py::arg("segmenter"), py::arg("vertex_counts"), py::arg("inputs"), py::arg("diag"), py::arg("t_static_derived"),
-      py::arg("t_transf_derived"), py::arg("thresholds"), py::arg("extra") = "{}",
-      "The segmentation.json document of a finished Segmenter.");
+      py::arg("t_transf_derived"), py::arg("thresholds"), py::arg("extra") = "{}", py::arg("stride") = 1,
+      py::arg("stride_derived") = "", py::arg("step_frames") = std::vector<int>{},
+      "The segmentation.json document of a finished Segmenter; with a stride, step_frames gives the input "
+      "frame each step starts at (steps + 1 entries), and every step index is written as that frame.");
 
   mod.def(
       "write_ply",

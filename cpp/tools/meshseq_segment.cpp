@@ -2,13 +2,15 @@
 //
 //   meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]
 //                   [--error average|max|difference] [--neighbours N] [--min-cluster F]
-//                   [--matching MATCHDIR] [--quiet]
+//                   [--stride K] [--matching MATCHDIR] [--quiet]
 //
 // INPUT: mesh files in frame order, directories or glob patterns (OBJ, OFF, PLY); with
 // --matching, a saved matching (meshseq match, docs/matching.md) gives the correspondence of
 // a sequence whose vertices change, and INPUT defaults to its frames.txt.
 // Writes OUT/segmentation.json and OUT/frames/frame_NNNN.ply (docs/output.md), all or
-// nothing. Frames are read one at a time (twice when thresholds are derived), so memory
+// nothing. --stride K segments every K-th frame of a dynamic mesh (and the last); its labels
+// hold for every frame, and the document gives every step as the input frame it starts at.
+// Frames are read one at a time (twice when thresholds are derived), so memory
 // holds two frames whatever the sequence length. Exit 0 on success, 1 on bad input or
 // output (one line on stderr naming the file), 2 on bad usage.
 #include <unistd.h>
@@ -52,14 +54,15 @@ struct Options {
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
   std::optional<double> merge_limit;  // default: kMergeLimit
   std::optional<int> splits;         // default: -1 (until none pays); with a matching over every step's motion
+  int stride = 1;                    // every stride-th frame is segmented (dynamic meshes)
   bool quiet = false;
 };
 
 const char* kUsage =
     "usage: meshseq-segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]\n"
     "                       [--error average|max|difference] [--neighbours N] [--min-cluster F]\n"
-    "                       [--relax-rounds N] [--merge-limit F] [--splits N] [--matching MATCHDIR]\n"
-    "                       [--quiet]\n";
+    "                       [--relax-rounds N] [--merge-limit F] [--splits N] [--stride K]\n"
+    "                       [--matching MATCHDIR] [--quiet]\n";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "meshseq-segment: " << what << "\n" << kUsage;
@@ -108,6 +111,10 @@ Options parse(int argc, char** argv) {
       o.merge_limit = number(a, value());
     } else if (a == "--splits") {
       o.splits = static_cast<int>(number(a, value()));
+    } else if (a == "--stride") {
+      const double k = number(a, value());
+      if (k < 1 || k != std::floor(k) || k > 1e9) usage_error("--stride must be a whole number >= 1");
+      o.stride = static_cast<int>(k);
     } else if (a == "--matching") {
       o.matching = value();
     } else if (a == "--quiet" || a == "-q") {
@@ -127,6 +134,8 @@ Options parse(int argc, char** argv) {
   if (o.splits && *o.splits < -1) usage_error("--splits must be >= -1");
   if (o.merge_limit && *o.merge_limit < 0) usage_error("--merge-limit must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
+  if (o.stride > 1 && !o.matching.empty())
+    usage_error("--stride needs a dynamic mesh: a saved matching pairs consecutive frames");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
     parse_error_type(o.error);
@@ -208,8 +217,15 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
     const bool matched = !o.matching.empty();
-    const std::vector<std::string> files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
-    if (files.size() < 2) throw MeshError(files[0] + ": a sequence needs at least 2 frames, got 1");
+    const std::vector<std::string> all_files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
+    if (all_files.size() < 2) throw MeshError(all_files[0] + ": a sequence needs at least 2 frames, got 1");
+    // The frames segmented: every stride-th and the last; step i starts at input frame step_frames[i].
+    std::vector<int> step_frames;
+    for (std::size_t k = 0; k < all_files.size(); k += o.stride) step_frames.push_back(static_cast<int>(k));
+    if (step_frames.back() + 1 != static_cast<int>(all_files.size()))
+      step_frames.push_back(static_cast<int>(all_files.size()) - 1);
+    std::vector<std::string> files;
+    for (int k : step_frames) files.push_back(all_files[k]);
     OutputDir out(o.out);
     FrameCache frames(files);
     const TriangleMesh f0 = frames.get(0);
@@ -221,7 +237,9 @@ int main(int argc, char** argv) {
 
     Report report;
     report.diag = diag;
-    report.inputs = files;
+    report.inputs = all_files;
+    report.stride = o.stride;
+    if (o.stride > 1) report.step_frames = step_frames;
     if (matched) report.extra = "{\"matching\": {\"mode\": \"saved\", \"saved\": " + json_string(o.matching) + "}}";
     Params p;
     p.error = parse_error_type(o.error);
@@ -301,8 +319,11 @@ int main(int argc, char** argv) {
     const auto palette = cluster_palette(seg.adjacency(), labels);
 
     std::filesystem::create_directory(out.path("frames"));
-    for (std::size_t k = 0; k < files.size(); ++k) {
-      const TriangleMesh m = k == 0 ? f0 : mesh_at(k);
+    // Every input frame is written; with a stride, the frames between take the same labels.
+    std::optional<FrameCache> between;
+    if (o.stride > 1) between.emplace(all_files);
+    for (std::size_t k = 0; k < all_files.size(); ++k) {
+      const TriangleMesh m = k == 0 ? f0 : between ? frame(*between, k, f0) : mesh_at(k);
       const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);
@@ -310,7 +331,7 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof name, "frames/frame_%04zu.ply", k);
       write_ply(out.path(name), m, lk, rgb);
       report.vertex_counts.push_back(m.V.size());
-      progress(po, "writing", k + 1, files.size());
+      progress(po, "writing", k + 1, all_files.size());
     }
     const std::string json = segmentation_json(seg, report);
     std::FILE* f = std::fopen(out.path("segmentation.json").c_str(), "wb");
@@ -320,7 +341,7 @@ int main(int argc, char** argv) {
     if (!o.quiet) {
       std::size_t final_count = 0;
       for (const auto& c : seg.clusters()) final_count += c.alive && c.size > 0;
-      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", files.size(), final_count, o.out.c_str());
+      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", all_files.size(), final_count, o.out.c_str());
     }
   } catch (const MeshError& e) {
     std::cerr << "meshseq-segment: " << e.what() << "\n";

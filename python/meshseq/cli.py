@@ -2,6 +2,7 @@
 
     meshseq segment INPUT... -o OUT [--t-static F] [--t-transf F] [--absolute]
                     [--error average|max|difference] [--neighbours N] [--min-cluster F]
+                    [--relax-rounds N] [--merge-limit F] [--splits N] [--stride K]
                     [--no-preview] [--quiet]
                     [--matching auto|identity|cpd|MATCHDIR] [CPD options]
     meshseq match INPUT... -o MATCHDIR [--beta F] [--lambda F] [--w F] [--tol F] [--max-iter N]
@@ -62,6 +63,9 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
                         "it gains more than the cheapest merge would lose (-1: while one pays, the default; a "
                         "registered sequence compares every step's motion)")
+    p.add_argument("--stride", type=int, default=None,
+                   help="segment every K-th frame (and the last) of a dynamic mesh; its labels hold for every "
+                        "frame (default: derived, longer steps when the noise hides the motion of single steps)")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
@@ -158,6 +162,8 @@ def run_segment(args) -> int:
         raise SystemExit("meshseq: --splits must be >= -1")
     if args.merge_limit is not None and not args.merge_limit >= 0:
         raise SystemExit("meshseq: --merge-limit must be >= 0")
+    if args.stride is not None and args.stride < 1:
+        raise SystemExit("meshseq: --stride must be >= 1")
     stage = _core.OutputDir(os.fspath(args.output))  # refuses an unwritable OUT before any work
     try:
         if not args.inputs and args.matching in ("auto", "identity", "cpd"):
@@ -167,7 +173,7 @@ def run_segment(args) -> int:
             result = segment(args.inputs, t_static=args.t_static, t_transf=args.t_transf, absolute=args.absolute,
                              error=args.error, neighbours=args.neighbours, min_cluster=args.min_cluster,
                              relax_rounds=args.relax_rounds, merge_limit=args.merge_limit,
-                             splits=args.splits, matching=args.matching,
+                             splits=args.splits, stride=args.stride, matching=args.matching,
                              match_options=_options(args),
                              progress=not args.quiet)
         _registration_warnings(caught)

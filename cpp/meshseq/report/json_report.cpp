@@ -57,6 +57,10 @@ std::string parent(int p) { return p < 0 ? "null" : std::to_string(p); }
 std::string segmentation_json(const Segmenter& seg, const Report& r) {
   const Params& p = seg.params();
   const double d = r.diag > 0 ? r.diag : 1.0;
+  // A step index as the input frame it starts at.
+  const auto frame = [&](int step) {
+    return step >= 0 && static_cast<std::size_t>(step) < r.step_frames.size() ? r.step_frames[step] : step;
+  };
   std::ostringstream o;
   o << "{\n  \"format\": \"meshseq-segmentation\",\n  \"version\": 1,\n";
   o << "  \"frames\": " << r.vertex_counts.size() << ",\n  \"vertex_counts\": [";
@@ -70,7 +74,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "    \"error\": " << json_string(to_string(p.error)) << ",\n";
   o << "    \"neighbours\": " << p.neighbours << ",\n    \"min_cluster\": " << num(p.min_cluster) << ",\n";
   o << "    \"relax_rounds\": " << p.relax_rounds << ",\n    \"merge_limit\": " << num(p.merge_limit) << ",\n";
-  o << "    \"splits\": " << p.splits << ",\n";
+  o << "    \"splits\": " << p.splits << ",\n    \"stride\": " << r.stride << ",\n";
   o << "    \"min_cluster_vertices\": "
     << p.min_cluster_vertices(seg.adjacency().size()) << ",\n";
   const Thresholds& t = r.thresholds;
@@ -99,6 +103,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
                           "rigid-fit residual of the 2-ring of moving vertices = " +
                           num(t.ring_p90 / d) + " x diagonal over " + std::to_string(t.moving_samples) + " samples")
             : std::string("null"))
+    << ",\n      \"stride\": " << (r.stride_derived.empty() ? std::string("null") : json_string(r.stride_derived))
     << "\n    }\n  },\n";
   o << "  \"reconstruction_rmse\": " << num(seg.reconstruction_rmse() / d) << ",\n";
   o << "  \"clusters\": [";
@@ -112,13 +117,13 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
       ffirst = false;
     }
     o << (first ? "\n" : ",\n") << "    {\"id\": " << c.id << ", \"kind\": " << json_string(to_string(c.kind))
-      << ", \"first_frame\": " << c.first_frame << ", \"last_frame\": " << c.last_frame
+      << ", \"first_frame\": " << frame(c.first_frame) << ", \"last_frame\": " << frame(c.last_frame)
       << ", \"parent\": " << parent(c.parent) << ", \"size\": " << c.size
       << ", \"final\": " << (c.alive ? "true" : "false") << ",\n     \"motions\": [";
     first = false;
     for (std::size_t k = 0; k < c.motions.size(); ++k) {
       const auto& m = c.motions[k];
-      o << (k ? ",\n       " : "\n       ") << "{\"frame\": " << m.frame << ", \"kind\": " << json_string(to_string(m.kind))
+      o << (k ? ",\n       " : "\n       ") << "{\"frame\": " << frame(m.frame) << ", \"kind\": " << json_string(to_string(m.kind))
         << ", \"rotation\": " << mat(m.motion.R) << ", \"translation\": " << vec(m.motion.b);
       if (m.kind == ClusterKind::stretched)
         o << ", \"stretch\": " << num(m.motion.s) << ", \"axis\": " << vec(m.motion.a)
@@ -130,7 +135,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   o << "\n  ],\n  \"final_clusters\": [" << final_ids.str() << "],\n  \"events\": [";
   first = true;
   for (const auto& e : seg.events()) {
-    o << (first ? "\n" : ",\n") << "    {\"frame\": " << e.frame << ", \"cluster\": " << e.cluster;
+    o << (first ? "\n" : ",\n") << "    {\"frame\": " << frame(e.frame) << ", \"cluster\": " << e.cluster;
     if (e.type == Event::Type::created)
       o << ", \"type\": \"created\", \"parent\": " << parent(e.parent) << ", \"kind\": " << json_string(to_string(e.kind));
     else
@@ -144,12 +149,12 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   list(o, "splits", seg.splits(), [&](const Split& w) {
     o << "{\"parent\": " << w.parent << ", \"piece\": " << w.piece << ", \"between\": "
       << (w.between < 0 ? std::string("null") : std::to_string(w.between))
-      << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << w.first_frame
+      << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << frame(w.first_frame)
       << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": [" << w.weakest[0] << ", " << w.weakest[1]
       << "], \"loss\": " << num(w.loss / (d * d)) << "}";
   });
   list(o, "moved_apart", seg.moving_pieces(), [&](const MovingPiece& m) {
-    o << "{\"parent\": " << m.parent << ", \"piece\": " << m.piece << ", \"first_frame\": " << m.first_frame
+    o << "{\"parent\": " << m.parent << ", \"piece\": " << m.piece << ", \"first_frame\": " << frame(m.first_frame)
       << ", \"size\": " << m.members.size() << "}";
   });
   list(o, "kinds_over_sequence", seg.kind_changes(), [&](const KindChange& k) {
@@ -163,7 +168,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio) << "}";
   });
   list(o, "dates_over_sequence", seg.date_changes(), [&](const DateChange& c) {
-    o << "{\"cluster\": " << c.cluster << ", \"from\": " << c.from << ", \"to\": " << c.to
+    o << "{\"cluster\": " << c.cluster << ", \"from\": " << frame(c.from) << ", \"to\": " << frame(c.to)
       << ", \"ratio\": " << num(c.ratio) << ", \"traded_with\": ";
     if (c.traded >= 0) o << c.traded; else o << "null";
     o << "}";

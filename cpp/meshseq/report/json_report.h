@@ -3,7 +3,10 @@
 // Inputs  seg (after its last step) and Report: the vertex count of every frame, the
 //         input paths, the frame-0 diagonal, which thresholds were derived (and the
 //         Thresholds they came from), and `extra`: further top-level members as a JSON
-//         object text ("{}" for none), which Python uses for the matching section.
+//         object text ("{}" for none), which Python uses for the matching section;
+//         stride, step_frames: when every k-th frame was segmented, k and the input frame
+//         each step starts at (steps + 1 entries; empty: step i is frame i), through which
+//         every step index of the document is written as an input frame.
 // Output  the JSON text. Motions are in input coordinates; rotation is row-major 3x3.
 #pragma once
 #include <string>
@@ -22,6 +25,9 @@ struct Report {
   bool t_transf_derived = false;
   Thresholds thresholds;  // meaningful where something was derived
   std::string extra = "{}";
+  int stride = 1;
+  std::string stride_derived;    // how a derived stride was chosen; empty: given
+  std::vector<int> step_frames;  // input frame of step i (and of the end of the last step)
 };
 
 std::string segmentation_json(const Segmenter& seg, const Report& r);

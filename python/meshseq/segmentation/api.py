@@ -158,7 +158,7 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
 def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: Optional[float] = None,
             absolute: bool = False, error: Optional[str] = None, neighbours: int = 3,
             min_cluster: float = 0.03, relax_rounds: Optional[int] = None, merge_limit: Optional[float] = None,
-            splits: Optional[int] = None,
+            splits: Optional[int] = None, stride: Optional[int] = None,
             matching: str = "auto", match_options=None, progress: bool = False) -> Segmentation:
     """Segment a mesh sequence into static, stretched and rigid clusters.
 
@@ -187,6 +187,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  (-1: while one pays; 0: none);
                  None: -1. A registered sequence searches on every step's motion (its tracked
                  positions drift across boundaries over the frames).
+    stride       segment every stride-th frame (and the last) of a dynamic mesh, whose labels
+                 then hold for every frame; first frames and steps are given as input frames.
+                 None: derived for a dynamic mesh (longer steps when the steps miss motions
+                 that the noise hides, segmentation/stride.py), 1 for a registered sequence.
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -236,6 +240,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     mode = "saved" if saved else matching
     if mode == "auto":
         mode = "identity" if is_dynamic(src) else "cpd"
+    if stride is not None and (isinstance(stride, bool) or int(stride) != stride or stride < 1):
+        raise ValueError("stride must be a whole number >= 1")
+    if stride is not None and stride > 1 and mode != "identity":
+        raise ValueError("stride needs a dynamic mesh: a registered sequence is matched pair by pair")
     tmp = None
     if mode == "cpd":
         tmp = tempfile.TemporaryDirectory(prefix="meshseq-match-")
@@ -255,10 +263,16 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     if splits is None:
         splits = -1
 
-    def steps(label):
-        return _steps(src, store, label, progress)
+    def run(k: int) -> Segmentation:
+        """The segmentation of every k-th frame (k = 1: every frame)."""
+        from .stride import FrameView, stride_frames
 
-    try:
+        step_frames = stride_frames(len(src), k) if k > 1 else []
+        view = FrameView(src, step_frames) if k > 1 else src
+
+        def steps(label):
+            return _steps(view, store, label, progress)
+
         thresholds: dict[str, Any] = {}
         # Measured also when both thresholds are given, for a dynamic mesh: the split search
         # uses the positions' noise (PartSplit's noise test).
@@ -278,7 +292,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        finish_over_sequence(seg, src, store, V0, progress, point_noise=thresholds.get("sigma", 0.0))
+        finish_over_sequence(seg, view, store, V0, progress, point_noise=thresholds.get("sigma", 0.0))
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
@@ -288,8 +302,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         else:
             labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
             bar = Progress("remapping", len(src), progress)
-            for k, track in enumerate(tracks(store, len(V0))):
-                Vk, Fk = (V0, F0) if k == 0 else src.mesh(k)
+            for k_, track in enumerate(tracks(store, len(V0))):
+                Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
                 lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
                 labels.append(lab.astype(np.int32))
                 for key in remap:
@@ -302,7 +316,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                 "pairs": store.doc["pairs"], "warnings": store.warnings,
                 "remapping": remap, "saved": store.path if saved else None})
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
-                                                 thresholds, json.dumps(extra)))
+                                                 thresholds, json.dumps(extra), stride=k, step_frames=step_frames))
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
         # What the relaxation and the split search compare (finish_over_sequence's motions_pass).
         judged = (": on the motions since frame 0" if mode == "identity" else
@@ -316,6 +330,19 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             ("-1 (while one pays)" if splits < 0 else f"{splits}") + f" for a {kind}{judged}"
             if splits_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
+
+    try:
+        if stride is not None:
+            return run(int(stride))
+        first = run(1)
+        if mode != "identity":
+            first.document["parameters"]["derived"]["stride"] = "1: a registered sequence is matched pair by pair"
+            return first
+        from .stride import choose_stride
+
+        _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first)
+        chosen.document["parameters"]["derived"]["stride"] = how
+        return chosen
     finally:
         if tmp is not None:
             tmp.cleanup()
