@@ -44,6 +44,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/part_split.cpp
   cpp/meshseq/segmentation/whole_sequence.cpp
   cpp/meshseq/segmentation/segmenter.cpp
+  cpp/meshseq/segmentation/stride.cpp
   cpp/meshseq/segmentation/thresholds.cpp
 )
 target_include_directories(meshseq_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)

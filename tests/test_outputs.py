@@ -150,3 +150,25 @@ def test_cpp_executable_takes_the_same_stride(tmp_path, obj_sequence):
     assert [c["first_frame"] for c in cpp["clusters"]] == [c["first_frame"] for c in py.clusters]
     assert {m["frame"] for c in py.clusters for m in c["motions"]} <= {0, 2, 4}  # frames 0, 2, 4 and 5
     assert len(list((tmp_path / "c" / "frames").glob("*.ply"))) == 6  # every frame is written
+
+
+def test_cpp_executable_derives_the_same_stride(tmp_path):
+    """A 60-frame tube turning 2 degrees and stretching 0.6 % a frame under noise of 0.05 % of the
+    diagonal: both programs choose every 2nd frame and cut the same clusters."""
+    from conftest import write_obj
+
+    seq = synthetic.articulated_tube(frames=60, vertices=2000, stretch_rate=0.006, angle_step=np.radians(2.0),
+                                     noise=0.0005, seed=0)
+    d = tmp_path / "seq"
+    d.mkdir()
+    for k, (V, F) in enumerate(seq.frames):
+        write_obj(d / f"frame_{k:03d}.obj", V, F)
+    proc = subprocess.run(["meshseq-segment", str(d), "-o", str(tmp_path / "c"), "--quiet"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    cpp = json.loads((tmp_path / "c" / "segmentation.json").read_text())
+    py = meshseq.segment(str(d))
+    assert cpp["parameters"]["stride"] == py.parameters["stride"] == 2
+    assert cpp["parameters"]["derived"]["stride"] == py.parameters["derived"]["stride"]
+    assert cpp["final_clusters"] == py.final_clusters
+    assert meshseq.adjusted_rand_index(py.labels[0], seq.parts) >= 0.95

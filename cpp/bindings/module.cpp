@@ -21,6 +21,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/stride.h"
 #include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
@@ -211,6 +212,66 @@ PYBIND11_MODULE(_core, mod) {
   mod.def(
       "fit_stretch", [](const F64& X, const F64& Y) { return motion_dict(fit_stretch(sums_of_arrays(X, Y))); },
       py::arg("X"), py::arg("Y"), "Best uniaxial stretch Y ~ R (I + (s-1) a a^T)(X - c) + ...: dict.");
+
+  // Every k-th frame (segmentation/stride.h): Python runs the segmentations, these decide.
+  mod.def("stride_frames", &stride_frames, py::arg("n"), py::arg("k"),
+          "The frames stride k keeps of a sequence of n: 0, k, 2k, ... and the last.");
+  mod.def("strides", &strides, py::arg("n"), "1, 2, 4, ...: every stride leaving at least 4 steps of n frames.");
+  {
+    // frame_at(k) -> (n, 3) vertices of input frame k, called from C++.
+    auto frames_of = [](const py::function& frame_at) -> FrameVertices {
+      return [frame_at](std::size_t k) { return to_points(frame_at(k).cast<F64>(), "frame vertices"); };
+    };
+    auto gate_dict = [](const StrideGate& g) {
+      py::dict d;
+      d["try_strides"] = g.try_strides;
+      d["seen"] = g.seen;
+      d["over"] = g.over;
+      d["longest"] = g.longest;
+      return d;
+    };
+    auto gate_of = [](const py::dict& d) {
+      StrideGate g;
+      g.try_strides = d["try_strides"].cast<bool>();
+      g.seen = d["seen"].cast<double>();
+      g.over = d["over"].cast<double>();
+      g.longest = d["longest"].cast<int>();
+      return g;
+    };
+    mod.def(
+        "stride_gate",
+        [=](const py::function& frame_at, std::size_t n, double t_static) {
+          return gate_dict(strides_worth_trying(frames_of(frame_at), n, t_static));
+        },
+        py::arg("frame_at"), py::arg("n"), py::arg("t_static"),
+        "Whether longer steps are worth trying: dict try_strides, seen, over, longest.");
+    mod.def(
+        "sequence_errors",
+        [=](const py::function& frame_at, std::size_t n, const std::vector<I32>& labels,
+            const std::vector<std::map<int, std::string>>& kinds) {
+          std::vector<std::vector<int>> L;
+          for (const auto& l : labels) L.emplace_back(l.data(), l.data() + l.size());
+          std::vector<std::map<int, ClusterKind>> K(kinds.size());
+          for (std::size_t j = 0; j < kinds.size(); ++j)
+            for (const auto& [id, kind] : kinds[j])
+              K[j][id] = kind == "static" ? ClusterKind::static_
+                         : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+          return sequence_errors(frames_of(frame_at), n, L, K);
+        },
+        py::arg("frame_at"), py::arg("n"), py::arg("labels"), py::arg("kinds"),
+        "Per segmentation (frame-0 labels, kind of each final cluster): mean squared residual a vertex "
+        "of its clusters fitted from frame 0 to frames spread over the sequence.");
+    mod.def(
+        "pick_stride",
+        [=](const py::dict& gate, std::size_t n, const std::vector<int>& ks, const std::vector<double>& errors,
+            double diag) {
+          const StrideChoice c = gate["try_strides"].cast<bool>() ? pick_stride(gate_of(gate), ks, errors, diag)
+                                                                  : stride_without_tries(gate_of(gate), n);
+          return py::make_tuple(c.k, c.how);
+        },
+        py::arg("gate"), py::arg("n"), py::arg("ks"), py::arg("errors"), py::arg("diag"),
+        "(k, how): the smallest of ks within 2 x the best error; k = 1 when the gate says no tries.");
+  }
 
   mod.def(
       "project",

@@ -9,7 +9,8 @@
 // a sequence whose vertices change, and INPUT defaults to its frames.txt.
 // Writes OUT/segmentation.json and OUT/frames/frame_NNNN.ply (docs/output.md), all or
 // nothing. --stride K segments every K-th frame of a dynamic mesh (and the last); its labels
-// hold for every frame, and the document gives every step as the input frame it starts at.
+// hold for every frame, and the document gives every step as the input frame it starts at;
+// without it the stride is derived as meshseq segment derives it (segmentation/stride.h).
 // Frames are read one at a time (twice when thresholds are derived), so memory
 // holds two frames whatever the sequence length. Exit 0 on success, 1 on bad input or
 // output (one line on stderr naming the file), 2 on bad usage.
@@ -20,7 +21,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <memory>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -35,6 +38,7 @@
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
+#include "meshseq/segmentation/stride.h"
 #include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
@@ -54,7 +58,7 @@ struct Options {
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
   std::optional<double> merge_limit;  // default: kMergeLimit
   std::optional<int> splits;         // default: -1 (until none pays); with a matching over every step's motion
-  int stride = 1;                    // every stride-th frame is segmented (dynamic meshes)
+  std::optional<int> stride;         // every stride-th frame is segmented; default: derived (dynamic meshes)
   bool quiet = false;
 };
 
@@ -134,7 +138,7 @@ Options parse(int argc, char** argv) {
   if (o.splits && *o.splits < -1) usage_error("--splits must be >= -1");
   if (o.merge_limit && *o.merge_limit < 0) usage_error("--merge-limit must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
-  if (o.stride > 1 && !o.matching.empty())
+  if (o.stride && *o.stride > 1 && !o.matching.empty())
     usage_error("--stride needs a dynamic mesh: a saved matching pairs consecutive frames");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
@@ -211,21 +215,110 @@ std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMes
   return d;
 }
 
+// One segmentation of the input frames `keep` (all of them with a matching): thresholds (those
+// not given), steps, the whole-sequence stage.
+struct Run {
+  std::unique_ptr<Segmenter> seg;
+  Thresholds thresholds;
+  std::vector<std::vector<int>> tracks;  // with a matching: frame-0 vertex -> vertex of frame k
+};
+
+Run segment_frames(const Options& o, const Options& po, FrameCache& frames, const std::vector<int>& keep,
+                   const TriangleMesh& f0, double unit) {
+  const bool matched = !o.matching.empty();
+  const std::size_t steps = keep.size() - 1;
+  Params p;
+  p.error = parse_error_type(o.error);
+  p.neighbours = o.neighbours;
+  p.min_cluster = o.min_cluster;
+  p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
+  p.splits = o.splits ? *o.splits : -1;
+  p.merge_limit = o.merge_limit ? *o.merge_limit : kMergeLimit;
+  // Kept frame k >= 1 as read for every pass after the first: checked against frame 0 when dynamic.
+  auto mesh_at = [&](std::size_t k) { return matched ? frames.get(keep[k]) : frame(frames, keep[k], f0); };
+  // Every step of the kept frames, as (i, X, D): the identity for a dynamic mesh, the saved
+  // matching's tracking otherwise.
+  auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
+    if (matched) {
+      tracked_steps(frames, o.matching, f0, step, tracks);
+      return;
+    }
+    TriangleMesh prev = f0;
+    for (std::size_t k = 1; k < keep.size(); ++k) {
+      TriangleMesh cur = mesh_at(k);
+      step(k - 1, prev.V, difference(cur, prev));
+      prev = std::move(cur);
+    }
+  };
+  Run run;
+  // Measured also when both thresholds are given, for a dynamic mesh: the split search uses
+  // the positions' noise (PartSplit's noise test).
+  if (!o.t_static || !o.t_transf || !matched) {
+    ThresholdEstimator est(f0, matched);
+    for_steps(
+        [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+          est.add_step(X, D);
+          progress(po, "estimating thresholds", i + 1, steps);
+        },
+        nullptr);
+    run.thresholds = est.estimate();
+  }
+  p.t_static = o.t_static ? *o.t_static * unit : run.thresholds.t_static;
+  p.t_transf = o.t_transf ? *o.t_transf * unit : run.thresholds.t_transf;
+
+  run.seg = std::make_unique<Segmenter>(f0, p);
+  Segmenter& seg = *run.seg;
+  for_steps(
+      [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
+        seg.add_step(X, D);
+        progress(po, "segmenting", i + 1, steps);
+      },
+      matched ? &run.tracks : nullptr);
+  if (p.whole_sequence()) {
+    // The whole-sequence stage: positions of the frame-0 vertices at the kept frames 1 .. at
+    // each pass (through the tracking when matched; from the cache's binary copies, not parsed
+    // again), and the steps for the refit.
+    const PositionsPass positions = [&](const PointsUse& use) {
+      for (std::size_t k = 1; k < keep.size(); ++k) {
+        const TriangleMesh m = mesh_at(k);
+        if (!matched) {
+          use(m.V);
+          continue;
+        }
+        std::vector<Eigen::Vector3d> X(run.tracks[k].size());
+        for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[run.tracks[k][a]];
+        use(X);
+      }
+    };
+    const StepsPass steps_pass = [&](const StepUse& use) {
+      for_steps([&](std::size_t, const std::vector<Eigen::Vector3d>& X,
+                    const std::vector<Eigen::Vector3d>& D) { use(X, D); },
+                nullptr);
+    };
+    finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
+      if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
+    }, matched, run.thresholds.sigma);
+    if (!po.quiet) std::fprintf(stderr, "\n");
+  }
+  return run;
+}
+
+// The kind of every final cluster.
+std::map<int, ClusterKind> final_kinds(const Segmenter& seg) {
+  std::map<int, ClusterKind> out;
+  for (const auto& c : seg.clusters())
+    if (c.alive && c.size > 0) out[c.id] = c.kind;
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
     const bool matched = !o.matching.empty();
-    const std::vector<std::string> all_files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
-    if (all_files.size() < 2) throw MeshError(all_files[0] + ": a sequence needs at least 2 frames, got 1");
-    // The frames segmented: every stride-th and the last; step i starts at input frame step_frames[i].
-    std::vector<int> step_frames;
-    for (std::size_t k = 0; k < all_files.size(); k += o.stride) step_frames.push_back(static_cast<int>(k));
-    if (step_frames.back() + 1 != static_cast<int>(all_files.size()))
-      step_frames.push_back(static_cast<int>(all_files.size()) - 1);
-    std::vector<std::string> files;
-    for (int k : step_frames) files.push_back(all_files[k]);
+    const std::vector<std::string> files = o.inputs.empty() ? matching_frames(o.matching) : expand_inputs(o.inputs);
+    if (files.size() < 2) throw MeshError(files[0] + ": a sequence needs at least 2 frames, got 1");
     OutputDir out(o.out);
     FrameCache frames(files);
     const TriangleMesh f0 = frames.get(0);
@@ -233,97 +326,58 @@ int main(int argc, char** argv) {
     const double unit = o.absolute ? 1.0 : diag;
     Options po = o;
     po.quiet = o.quiet || !::isatty(2);
-    const std::size_t steps = files.size() - 1;
+    const std::size_t n = files.size();
+
+    // The stride: given, or derived for a dynamic mesh (segmentation/stride.h), as meshseq does.
+    int k = o.stride ? *o.stride : 1;
+    std::string how;
+    Run chosen = segment_frames(o, po, frames, stride_frames(n, k), f0, unit);
+    if (!o.stride && matched) {
+      how = "1: a registered sequence is matched pair by pair";
+    } else if (!o.stride) {
+      const FrameVertices at = [&](std::size_t f) { return f == 0 ? f0.V : frame(frames, f, f0).V; };
+      const StrideGate gate = strides_worth_trying(at, n, chosen.seg->params().t_static);
+      if (!gate.try_strides) {
+        how = stride_without_tries(gate, n).how;
+      } else {
+        const std::vector<int> ks = strides(n);
+        std::vector<Run> runs;
+        runs.push_back(std::move(chosen));
+        for (std::size_t j = 1; j < ks.size(); ++j) runs.push_back(segment_frames(o, po, frames, stride_frames(n, ks[j]), f0, unit));
+        std::vector<std::vector<int>> labels;
+        std::vector<std::map<int, ClusterKind>> kinds;
+        for (const Run& r : runs) {
+          labels.push_back(r.seg->labels());
+          kinds.push_back(final_kinds(*r.seg));
+        }
+        const StrideChoice c = pick_stride(gate, ks, sequence_errors(at, n, labels, kinds), diag);
+        k = c.k;
+        how = c.how;
+        chosen = std::move(runs[std::find(ks.begin(), ks.end(), k) - ks.begin()]);
+      }
+    }
+    const std::vector<int> step_frames = stride_frames(n, k);
+    Segmenter& seg = *chosen.seg;
+    const std::vector<std::vector<int>>& tracks = chosen.tracks;
+    auto mesh_at = [&](std::size_t f) { return matched ? frames.get(f) : frame(frames, f, f0); };
 
     Report report;
     report.diag = diag;
-    report.inputs = all_files;
-    report.stride = o.stride;
-    if (o.stride > 1) report.step_frames = step_frames;
+    report.inputs = files;
     if (matched) report.extra = "{\"matching\": {\"mode\": \"saved\", \"saved\": " + json_string(o.matching) + "}}";
-    Params p;
-    p.error = parse_error_type(o.error);
-    p.neighbours = o.neighbours;
-    p.min_cluster = o.min_cluster;
-    p.relax_rounds = o.relax_rounds ? *o.relax_rounds : 2;
-    p.splits = o.splits ? *o.splits : -1;
-    p.merge_limit = o.merge_limit ? *o.merge_limit : kMergeLimit;
-    // Every step of the sequence, as (i, X, D): the identity for a dynamic mesh, the saved
-    // matching's tracking otherwise.
-    auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
-      if (matched) {
-        tracked_steps(frames, o.matching, f0, step, tracks);
-        return;
-      }
-      TriangleMesh prev = f0;
-      for (std::size_t k = 1; k < files.size(); ++k) {
-        TriangleMesh cur = frame(frames, k, f0);
-        step(k - 1, prev.V, difference(cur, prev));
-        prev = std::move(cur);
-      }
-    };
-    // Measured also when both thresholds are given, for a dynamic mesh: the split search uses
-    // the positions' noise (PartSplit's noise test).
-    if (!o.t_static || !o.t_transf || !matched) {
-      ThresholdEstimator est(f0, matched);
-      for_steps(
-          [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
-            est.add_step(X, D);
-            progress(po, "estimating thresholds", i + 1, steps);
-          },
-          nullptr);
-      report.thresholds = est.estimate();
-    }
+    report.thresholds = chosen.thresholds;
     report.t_static_derived = !o.t_static;
     report.t_transf_derived = !o.t_transf;
-    p.t_static = o.t_static ? *o.t_static * unit : report.thresholds.t_static;
-    p.t_transf = o.t_transf ? *o.t_transf * unit : report.thresholds.t_transf;
-
-    Segmenter seg(f0, p);
-    std::vector<std::vector<int>> tracks;
-    for_steps(
-        [&](std::size_t i, const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) {
-          seg.add_step(X, D);
-          progress(po, "segmenting", i + 1, steps);
-        },
-        matched ? &tracks : nullptr);
-    // Frame k >= 1 as read for every pass after the first: checked against frame 0 when dynamic.
-    auto mesh_at = [&](std::size_t k) { return matched ? frames.get(k) : frame(frames, k, f0); };
-    if (p.whole_sequence()) {
-      // The whole-sequence stage: positions of the frame-0 vertices at frames 1 .. N-1 at each
-      // pass (through the tracking when matched; from the cache's binary copies, not parsed
-      // again), and the steps for the refit.
-      const PositionsPass positions = [&](const PointsUse& use) {
-        for (std::size_t k = 1; k < files.size(); ++k) {
-          const TriangleMesh m = mesh_at(k);
-          if (!matched) {
-            use(m.V);
-            continue;
-          }
-          std::vector<Eigen::Vector3d> X(tracks[k].size());
-          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[k][a]];
-          use(X);
-        }
-      };
-      const StepsPass steps_pass = [&](const StepUse& use) {
-        for_steps([&](std::size_t, const std::vector<Eigen::Vector3d>& X,
-                      const std::vector<Eigen::Vector3d>& D) { use(X, D); },
-                  nullptr);
-      };
-      finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
-        if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
-      }, matched, report.thresholds.sigma);
-      if (!po.quiet) std::fprintf(stderr, "\n");
-    }
+    report.stride = k;
+    report.stride_derived = how;
+    if (k > 1) report.step_frames = step_frames;
     const std::vector<int> labels = seg.labels();
     const auto palette = cluster_palette(seg.adjacency(), labels);
 
     std::filesystem::create_directory(out.path("frames"));
     // Every input frame is written; with a stride, the frames between take the same labels.
-    std::optional<FrameCache> between;
-    if (o.stride > 1) between.emplace(all_files);
-    for (std::size_t k = 0; k < all_files.size(); ++k) {
-      const TriangleMesh m = k == 0 ? f0 : between ? frame(*between, k, f0) : mesh_at(k);
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      const TriangleMesh m = k == 0 ? f0 : mesh_at(k);
       const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);
@@ -331,7 +385,7 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof name, "frames/frame_%04zu.ply", k);
       write_ply(out.path(name), m, lk, rgb);
       report.vertex_counts.push_back(m.V.size());
-      progress(po, "writing", k + 1, all_files.size());
+      progress(po, "writing", k + 1, files.size());
     }
     const std::string json = segmentation_json(seg, report);
     std::FILE* f = std::fopen(out.path("segmentation.json").c_str(), "wb");
@@ -341,7 +395,7 @@ int main(int argc, char** argv) {
     if (!o.quiet) {
       std::size_t final_count = 0;
       for (const auto& c : seg.clusters()) final_count += c.alive && c.size > 0;
-      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", all_files.size(), final_count, o.out.c_str());
+      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", files.size(), final_count, o.out.c_str());
     }
   } catch (const MeshError& e) {
     std::cerr << "meshseq-segment: " << e.what() << "\n";

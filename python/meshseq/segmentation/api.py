@@ -340,7 +340,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             return first
         from .stride import choose_stride
 
-        _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first)
+        _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first, diag)
         chosen.document["parameters"]["derived"]["stride"] = how
         return chosen
     finally:
