@@ -1,0 +1,64 @@
+"""Long dynamic sequences of small noisy steps: every frame against the derived stride.
+
+Each generated sequence (synthetic.articulated_tube, noise 0.05 % of the diagonal unless
+--noise) is segmented with every frame (stride 1, the peer run) and with the stride meshseq
+derives (docs/method.md, "Slow motions: every k-th frame"). Printed for each: wall time, the
+frame-0 ARI against the truth, the cluster count and the start frames; then peak memory.
+
+  python benchmarks/bench_stride.py            # the sequences of docs/method.md's table, ~30 s
+  python benchmarks/bench_stride.py --vertices 40000   # the 300-frame ones at 40k vertices
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+import meshseq
+import numpy as np
+from common import peak_rss_mb
+from meshseq import synthetic
+
+# name, articulated_tube's arguments (vertices scaled by --vertices when given)
+SEQUENCES = [
+    ("300 frames, 6 parts, 0.6 deg and 0.4 % a frame",
+     dict(frames=300, parts=6, vertices=10000, angle_step=np.radians(0.6), stretch_rate=0.004, seed=0)),
+    ("300 frames, 4 parts, 1 deg and 0.3 %", dict(frames=300, vertices=5000, angle_step=np.radians(1.0),
+                                                   stretch_rate=0.003, seed=0)),
+    ("120 frames, 4 parts, 1.2 deg and 0.4 %, seed 0",
+     dict(frames=120, vertices=3000, angle_step=np.radians(1.2), stretch_rate=0.004, seed=0)),
+    ("120 frames, 5 parts, seed 1",
+     dict(frames=120, parts=5, vertices=3000, angle_step=np.radians(1.2), stretch_rate=0.004, seed=1)),
+    ("60 frames, 4 parts, 2 deg and 0.6 %",
+     dict(frames=60, vertices=2000, angle_step=np.radians(2.0), stretch_rate=0.006, seed=0)),
+]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--noise", type=float, default=0.0005, help="sigma per coordinate, x diagonal (default 0.0005)")
+    ap.add_argument("--vertices", type=int, default=None, help="vertices of every sequence (default: as listed)")
+    args = ap.parse_args()
+    warnings.simplefilter("ignore")
+    for name, kw in SEQUENCES:
+        kw = dict(kw, noise=args.noise, **({"vertices": args.vertices} if args.vertices else {}))
+        seq = synthetic.articulated_tube(**kw)
+        rows = []
+        for label, stride in (("every frame", 1), ("derived", None)):
+            t = time.perf_counter()
+            r = meshseq.segment(seq.frames, stride=stride)
+            dt = time.perf_counter() - t
+            ari = meshseq.adjusted_rand_index(r.labels[0], seq.parts)
+            starts = sorted(r.cluster(c)["first_frame"] for c in r.final_clusters)
+            rows.append((label, r.parameters["stride"], dt, ari, len(r.final_clusters), starts))
+        print(f"{name}, {len(seq.frames[0][0])} vertices (truth: {len(seq.kinds)} parts, starts {seq.starts})")
+        for label, k, dt, ari, n, starts in rows:
+            print(f"  {label:12s} stride {k:3d}  {dt:6.2f} s  ARI {ari:.3f}  {n} clusters  starts {starts}")
+        print(f"  derived / every frame: time x{rows[1][2] / rows[0][2]:.2f}, ARI {rows[0][3]:.3f} -> {rows[1][3]:.3f}",
+              flush=True)
+    print(f"peak memory {peak_rss_mb():.0f} MB")
+
+
+if __name__ == "__main__":
+    main()
