@@ -516,3 +516,22 @@ def test_cli_reports_an_unregistrable_pair_in_one_line(tmp_path, surfaces):
     assert len(lines) == 1 and lines[0].startswith("meshseq: warning: frames 1 -> 2 could not be registered")
     doc = json.loads((tmp_path / "o" / "segmentation.json").read_text())
     assert len(doc["matching"]["warnings"]) == 1
+
+
+def test_a_registered_sequence_with_a_stride_labels_every_frame():
+    """Stride 2: the kept frames are matched and segmented, every frame between two kept ones is
+    registered from the kept frame before it and labelled from it, as well as the kept ones."""
+    from meshseq.segmentation.stride import stride_frames
+
+    seq = synthetic.unconstrained_tube(frames=13, vertices=2000, seed=0, stretch_rate=0.04,
+                                       angle_step=np.radians(4.5))
+    result = meshseq.segment(seq.frames, stride=2)
+    assert result.parameters["stride"] == 2
+    assert len(result.labels) == 13
+    ari = [meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(13)]
+    assert np.mean(ari[0::2]) >= 0.85 and np.mean(ari[1::2]) >= 0.85
+    for k, lab in enumerate(result.labels):
+        assert len(lab) == len(seq.frames[k][0]) and np.isin(lab, result.final_clusters).all()
+    kept = set(stride_frames(13, 2))
+    assert all(c["first_frame"] in kept for c in result.clusters)
+    assert len(result.document["matching"]["pairs"]) == 6  # between the 7 kept frames

@@ -187,10 +187,13 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  (-1: while one pays; 0: none);
                  None: -1. A registered sequence searches on every step's motion (its tracked
                  positions drift across boundaries over the frames).
-    stride       segment every stride-th frame (and the last) of a dynamic mesh, whose labels
-                 then hold for every frame; first frames and steps are given as input frames.
-                 None: derived for a dynamic mesh (longer steps when the steps miss motions
-                 that the noise hides, segmentation/stride.py), 1 for a registered sequence.
+    stride       segment every stride-th frame (and the last); first frames and steps are given
+                 as input frames. A dynamic mesh's labels hold for every frame; a registered
+                 sequence (matching "cpd") is matched between the kept frames and every frame
+                 between is labelled from the kept frame before it (matching/between.py); not
+                 with a saved matching. None: derived for a dynamic mesh (longer steps when the
+                 steps miss motions that the noise hides, segmentation/stride.py), 1 for a
+                 registered sequence.
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -242,14 +245,18 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         mode = "identity" if is_dynamic(src) else "cpd"
     if stride is not None and (isinstance(stride, bool) or int(stride) != stride or stride < 1):
         raise ValueError("stride must be a whole number >= 1")
-    if stride is not None and stride > 1 and mode != "identity":
-        raise ValueError("stride needs a dynamic mesh: a registered sequence is matched pair by pair")
+    if stride is not None and stride > 1 and mode == "saved":
+        raise ValueError("stride needs frames to register: a saved matching pairs consecutive frames")
+    # With a stride, a registered sequence is matched between its kept frames (stride_frames).
+    from .stride import FrameView, stride_frames
+
+    matched = FrameView(src, stride_frames(len(src), int(stride))) if mode == "cpd" and stride and stride > 1 else src
     tmp = None
     if mode == "cpd":
         tmp = tempfile.TemporaryDirectory(prefix="meshseq-match-")
-        store = match_sequence(src, match_options or MatchOptions(), tmp.name, progress=progress)
-    if store is not None and store.doc["frames"] != len(src):
-        raise _core.MeshError(f"{store.path}: matches {store.doc['frames']} frames, the input has {len(src)}")
+        store = match_sequence(matched, match_options or MatchOptions(), tmp.name, progress=progress)
+    if store is not None and store.doc["frames"] != len(matched):
+        raise _core.MeshError(f"{store.path}: matches {store.doc['frames']} frames, the input has {len(matched)}")
     error_derived = error is None
     if error is None:
         error = "difference" if mode == "identity" else "average"
@@ -265,8 +272,6 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
 
     def run(k: int) -> Segmentation:
         """The segmentation of every k-th frame (k = 1: every frame)."""
-        from .stride import FrameView, stride_frames
-
         step_frames = stride_frames(len(src), k) if k > 1 else []
         view = FrameView(src, step_frames) if k > 1 else src
 
@@ -301,20 +306,27 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             counts = [len(V0)] * len(src)
         else:
             labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
-            bar = Progress("remapping", len(src), progress)
+            bar = Progress("remapping", len(view), progress)
             for k_, track in enumerate(tracks(store, len(V0))):
-                Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
+                Vk, Fk = (V0, F0) if k_ == 0 else view.mesh(k_)
                 lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
                 labels.append(lab.astype(np.int32))
                 for key in remap:
                     remap[key] += stats[key]
                 bar.step()
             bar.close()
+            if k > 1:  # the frames between the kept ones: each registered from the kept frame before it
+                from ..matching.between import labels_between
+
+                labels = labels_between(src, step_frames, labels, store, progress)
             counts = [len(lab) for lab in labels]
             extra["matching"].update({
                 "options": store.doc["options"], "smoothing": store.doc.get("smoothing"),
                 "pairs": store.doc["pairs"], "warnings": store.warnings,
                 "remapping": remap, "saved": store.path if saved else None})
+            if k > 1:
+                extra["matching"]["pairs_between"] = ("each frame between two kept ones registered from the kept "
+                                                      "frame before it, its labels carried over as at the kept frames")
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra), stride=k, step_frames=step_frames))
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
