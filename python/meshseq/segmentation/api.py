@@ -348,7 +348,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             return run(int(stride))
         first = run(1)
         if mode != "identity":
-            first.document["parameters"]["derived"]["stride"] = "1: a registered sequence is matched pair by pair"
+            first.document["parameters"]["derived"]["stride"] = (
+                "1: not derived for a registered sequence (it would be registered once per stride tried)")
             return first
         from .stride import choose_stride
 
