@@ -303,3 +303,25 @@ TEST_CASE("A cluster dated earlier over the sequence moves its record, event and
   CHECK(motions[0].frame == 0);
   CHECK((motions[0].motion.b - Eigen::Vector3d(0, 0, 1)).norm() < 1e-9);
 }
+
+TEST_CASE("Vertices in no triangle join the cluster whose motion they share, not clusters of their own",
+          "[segmenter]") {
+  // The strip of the first case plus two vertices in no triangle: one still, one moving with
+  // the right half. Each would be a cluster of one vertex (no neighbour to merge into).
+  TriangleMesh m = strip(10, 3);
+  const std::size_t n = m.V.size();
+  m.V.push_back(Eigen::Vector3d(2.0, 9.0, 0.0));
+  m.V.push_back(Eigen::Vector3d(8.0, 9.0, 0.0));
+  Params p = params();
+  p.min_cluster = 0.05;
+  Segmenter seg(m, p);
+  std::vector<Eigen::Vector3d> X = m.V, D(m.V.size(), Eigen::Vector3d::Zero());
+  for (std::size_t v = 0; v < X.size(); ++v)
+    if (X[v].x() > 5.0) D[v] = Eigen::Vector3d(0, 0, 0.5);
+  seg.add_step(X, D);
+  const auto labels = seg.labels();
+  std::set<int> ids(labels.begin(), labels.end());
+  CHECK(ids.size() == 2);
+  CHECK(labels[n] == labels[0]);           // the still one with the still half
+  CHECK(labels[n + 1] == labels[n - 1]);   // the moving one with the moving half
+}

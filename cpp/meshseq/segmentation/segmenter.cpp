@@ -260,10 +260,17 @@ void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
   while (true) {
     int small = -1;
     for (std::size_t s = 0; s < live_.size(); ++s)
-      if (!dead[s] && touched[s] && live_[s].members.size() < min_size && !nb[s].empty() &&
+      if (!dead[s] && touched[s] && live_[s].members.size() < min_size &&
           (small < 0 || live_[s].members.size() < live_[small].members.size()))
         small = static_cast<int>(s);
     if (small < 0) break;
+    // A piece with no neighbour (a vertex in no triangle, a small separate component: an eye,
+    // a button) has only its motion to go by: it may join any cluster.
+    std::vector<int> candidates = nb[small];
+    if (candidates.empty())
+      for (std::size_t t = 0; t < live_.size(); ++t)
+        if (!dead[t] && static_cast<int>(t) != small) candidates.push_back(static_cast<int>(t));
+    if (candidates.empty()) break;
     // A piece that moves goes to a moving neighbour when it has one: a static cluster that
     // took it would fail its check at the next step.
     bool still = true;
@@ -273,10 +280,10 @@ void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
         break;
       }
     bool moving_neighbour = false;
-    for (int t : nb[small]) moving_neighbour = moving_neighbour || live_[t].kind != ClusterKind::static_;
+    for (int t : candidates) moving_neighbour = moving_neighbour || live_[t].kind != ClusterKind::static_;
     int target = -1;
     double best = std::numeric_limits<double>::infinity();
-    for (int t : nb[small]) {
+    for (int t : candidates) {
       if (!still && moving_neighbour && live_[t].kind == ClusterKind::static_) continue;
       const Motion m = fit_motion(live_[t].kind, sums[t]);
       const double e = residual_stats(m, live_[small].members, P.X, P.Y).max;
