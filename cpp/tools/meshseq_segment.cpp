@@ -139,7 +139,7 @@ Options parse(int argc, char** argv) {
   if (o.merge_limit && *o.merge_limit < 0) usage_error("--merge-limit must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
   if (o.stride && *o.stride > 1 && !o.matching.empty())
-    usage_error("--stride needs a dynamic mesh: a saved matching pairs consecutive frames");
+    usage_error("--stride needs frames to register: a saved matching pairs consecutive frames");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
     parse_error_type(o.error);
