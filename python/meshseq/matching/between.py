@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import _core
 from .pair import MatchOptions
-from .sequence import RegistrationWarning, _pool, _work
+from .sequence import RegistrationWarning, in_workers, match_task
 from .store import MatchDir
 
 
@@ -47,7 +47,7 @@ def labels_between(src, kept: list[int], kept_labels: list[np.ndarray], store: M
         if m.failed:
             failed.append(f)
 
-    _pool(_work, [(f, src.spec(g), src.spec(f), options) for f, g in sorted(before.items())], options,
+    in_workers(match_task, [(f, src.spec(g), src.spec(f), options) for f, g in sorted(before.items())], options,
           "labels between", progress, take)
     for f in failed:
         warnings.warn(f"frames {before[f]} -> {f} could not be registered: the labels of frame {f} are not "
