@@ -122,20 +122,11 @@ def test_polygons_are_triangulated(tmp_path):
     assert F.shape == (4, 3)
 
 
-def test_a_stride_is_a_whole_number_and_needs_frames_to_register(clean_sequence, obj_sequence, tmp_path):
-    import json
-
+def test_a_stride_is_a_whole_number(clean_sequence, obj_sequence, tmp_path):
     import meshseq
 
-    frames = clean_sequence.frames[:4]
     with pytest.raises(ValueError, match="stride must be"):
-        meshseq.segment(frames, stride=0)
-    saved = tmp_path / "match"  # a saved matching pairs consecutive frames: refused before reading a pair
-    saved.mkdir()
-    (saved / "matching.json").write_text(json.dumps({"format": "meshseq-matching", "version": 1, "frames": 4,
-                                                     "vertex_counts": [len(f[0]) for f in frames], "pairs": []}))
-    with pytest.raises(ValueError, match="a saved matching pairs consecutive frames"):
-        meshseq.segment(frames, matching=str(saved), stride=2)
+        meshseq.segment(clean_sequence.frames[:4], stride=0)
     proc = subprocess.run(["meshseq-segment", str(obj_sequence), "-o", str(tmp_path / "o"), "--stride", "0"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "--stride must be" in proc.stderr

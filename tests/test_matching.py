@@ -485,6 +485,20 @@ def test_saved_matching_is_read_by_both_programs(tmp_path):
     for k in range(4):
         assert np.array_equal(read_ply_cluster(tmp_path / "cpp" / "frames" / f"frame_{k:04d}.ply")["cluster"],
                               labels[f"frame_{k:04d}"])
+    # With a stride both compose the saved pairs alike (kept frames 0, 2, 3), every frame labelled.
+    for prog, out in (([sys.executable, "-m", "meshseq", "segment"], "py2"), (["meshseq-segment"], "cpp2")):
+        proc = subprocess.run(prog + ["--matching", str(m), "-o", str(tmp_path / out), "--quiet", "--stride", "2"],
+                              capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+    a = json.loads((tmp_path / "py2" / "segmentation.json").read_text())
+    b = json.loads((tmp_path / "cpp2" / "segmentation.json").read_text())
+    assert a["parameters"]["stride"] == b["parameters"]["stride"] == 2
+    assert a["final_clusters"] == b["final_clusters"]
+    assert [c["first_frame"] for c in a["clusters"]] == [c["first_frame"] for c in b["clusters"]]
+    labels = np.load(tmp_path / "py2" / "labels.npz")
+    for k in range(4):
+        assert np.array_equal(read_ply_cluster(tmp_path / "cpp2" / "frames" / f"frame_{k:04d}.ply")["cluster"],
+                              labels[f"frame_{k:04d}"])
 
 
 def test_broken_matching_is_refused(tmp_path):
@@ -519,8 +533,9 @@ def test_cli_reports_an_unregistrable_pair_in_one_line(tmp_path, surfaces):
 
 
 def test_a_registered_sequence_with_a_stride_labels_every_frame():
-    """Stride 2: the kept frames are matched and segmented, every frame between two kept ones is
-    registered from the kept frame before it and labelled from it, as well as the kept ones."""
+    """Stride 2: every pair is matched as without a stride, each step between kept frames sums
+    its two pairs' displacements along the tracks, and every frame is labelled through the
+    tracking, the frames between as well as the kept ones."""
     from meshseq.segmentation.stride import stride_frames
 
     seq = synthetic.unconstrained_tube(frames=13, vertices=2000, seed=0, stretch_rate=0.04,
@@ -534,4 +549,4 @@ def test_a_registered_sequence_with_a_stride_labels_every_frame():
         assert len(lab) == len(seq.frames[k][0]) and np.isin(lab, result.final_clusters).all()
     kept = set(stride_frames(13, 2))
     assert all(c["first_frame"] in kept for c in result.clusters)
-    assert len(result.document["matching"]["pairs"]) == 6  # between the 7 kept frames
+    assert len(result.document["matching"]["pairs"]) == 12  # every consecutive pair

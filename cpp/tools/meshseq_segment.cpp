@@ -8,9 +8,11 @@
 // --matching, a saved matching (meshseq match, docs/matching.md) gives the correspondence of
 // a sequence whose vertices change, and INPUT defaults to its frames.txt.
 // Writes OUT/segmentation.json and OUT/frames/frame_NNNN.ply (docs/output.md), all or
-// nothing. --stride K segments every K-th frame of a dynamic mesh (and the last); its labels
-// hold for every frame, and the document gives every step as the input frame it starts at;
-// without it the stride is derived as meshseq segment derives it (segmentation/stride.h).
+// nothing. --stride K segments every K-th frame (and the last): a dynamic mesh's labels hold for
+// every frame; with a matching each step sums its pairs' displacements along the tracks, and
+// every frame is labelled through the tracking. The document gives every step as the input
+// frame it starts at. Without it a dynamic mesh's stride is derived as meshseq segment derives
+// it (segmentation/stride.h); a matched sequence's is 1.
 // Frames are read one at a time (twice when thresholds are derived), so memory
 // holds two frames whatever the sequence length. Exit 0 on success, 1 on bad input or
 // output (one line on stderr naming the file), 2 on bad usage.
@@ -138,8 +140,6 @@ Options parse(int argc, char** argv) {
   if (o.splits && *o.splits < -1) usage_error("--splits must be >= -1");
   if (o.merge_limit && *o.merge_limit < 0) usage_error("--merge-limit must be >= 0");
   if (o.min_cluster < 0 || o.min_cluster >= 1) usage_error("--min-cluster must be in [0, 1)");
-  if (o.stride && *o.stride > 1 && !o.matching.empty())
-    usage_error("--stride needs frames to register: a saved matching pairs consecutive frames");
   if (o.error.empty()) o.error = o.matching.empty() ? "difference" : "average";
   try {
     parse_error_type(o.error);
@@ -183,14 +183,20 @@ std::string pair_file(const std::string& dir, std::size_t i, const char* what) {
   return dir + name;
 }
 
-// Steps of a matched sequence: X and D of the tracked frame-0 vertices; returns the
-// tracking into every frame when `tracks` is given.
+// Steps of a matched sequence between the kept frames `keep` (0, ..., the last; every frame
+// without a stride): X, the tracked frame-0 vertices at the step's first frame, and D, their
+// displacements summed along the tracks over the step's pairs. Returns the tracking into every
+// frame when `tracks` is given.
 template <class Step>
-void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMesh& f0, Step step,
-                   std::vector<std::vector<int>>* tracks = nullptr) {
+void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMesh& f0, const std::vector<int>& keep,
+                   Step step, std::vector<std::vector<int>>* tracks = nullptr) {
   std::vector<int> track(f0.V.size());
   for (std::size_t a = 0; a < track.size(); ++a) track[a] = static_cast<int>(a);
   if (tracks) tracks->push_back(track);
+  std::vector<char> starts(frames.size(), 0);
+  for (std::size_t j = 0; j + 1 < keep.size(); ++j) starts[keep[j]] = 1;
+  std::vector<Eigen::Vector3d> X, D;
+  std::size_t made = 0;
   for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
     const TriangleMesh fi = i == 0 ? f0 : frames.get(i);
     const std::vector<int> map = read_npy_int(pair_file(dir, i, "map"));
@@ -198,15 +204,17 @@ void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMes
     if (map.size() != fi.V.size() || disp.size() != fi.V.size())
       throw MeshError(pair_file(dir, i, "map") + ": has " + std::to_string(map.size()) + " entries, " + frames.name(i) +
                       " has " + std::to_string(fi.V.size()) + " vertices");
-    std::vector<Eigen::Vector3d> X(track.size()), D(track.size());
-    for (std::size_t a = 0; a < track.size(); ++a) {
-      X[a] = fi.V[track[a]];
-      D[a] = disp[track[a]];
+    if (starts[i]) {
+      if (!X.empty()) step(made++, X, D);
+      X.resize(track.size());
+      D.assign(track.size(), Eigen::Vector3d::Zero());
+      for (std::size_t a = 0; a < track.size(); ++a) X[a] = fi.V[track[a]];
     }
-    step(i, X, D);
+    for (std::size_t a = 0; a < track.size(); ++a) D[a] += disp[track[a]];
     for (auto& t : track) t = map[t];
     if (tracks) tracks->push_back(track);
   }
+  if (!X.empty()) step(made, X, D);
 }
 
 std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMesh& a) {
@@ -215,8 +223,9 @@ std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMes
   return d;
 }
 
-// One segmentation of the input frames `keep` (all of them with a matching): thresholds (those
-// not given), steps, the whole-sequence stage.
+// One segmentation of the input frames `keep`: thresholds (those not given), steps, the
+// whole-sequence stage. With a matching, every pair is read and the tracking goes into every
+// frame (Run::tracks), each step between kept frames summing its pairs' displacements.
 struct Run {
   std::unique_ptr<Segmenter> seg;
   Thresholds thresholds;
@@ -240,7 +249,7 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
   // matching's tracking otherwise.
   auto for_steps = [&](auto&& step, std::vector<std::vector<int>>* tracks) {
     if (matched) {
-      tracked_steps(frames, o.matching, f0, step, tracks);
+      tracked_steps(frames, o.matching, f0, keep, step, tracks);
       return;
     }
     TriangleMesh prev = f0;
@@ -285,8 +294,9 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
           use(m.V);
           continue;
         }
-        std::vector<Eigen::Vector3d> X(run.tracks[k].size());
-        for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[run.tracks[k][a]];
+        const std::vector<int>& t = run.tracks[keep[k]];
+        std::vector<Eigen::Vector3d> X(t.size());
+        for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
         use(X);
       }
     };

@@ -64,10 +64,10 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "it gains more than the cheapest merge would lose (-1: while one pays, the default; a "
                         "registered sequence compares every step's motion)")
     p.add_argument("--stride", type=int, default=None,
-                   help="segment every K-th frame (and the last); a dynamic mesh's labels hold for every frame, a "
-                        "registered sequence is matched between the kept frames and every other frame labelled from "
-                        "the kept frame before it (default: derived for a dynamic mesh, longer steps when the noise "
-                        "hides the motion of single steps; 1 for a registered sequence)")
+                   help="segment on steps of K frames (every K-th frame and the last); every frame is still "
+                        "labelled (a registered sequence sums each step's pairs along the tracks). Default: derived "
+                        "for a dynamic mesh, longer steps when the noise hides the motion of single steps; 1 for a "
+                        "registered sequence")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 

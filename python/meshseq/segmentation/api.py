@@ -102,9 +102,16 @@ def _dynamic_steps(src: FrameSource, label: str, progress: bool):
     bar.close()
 
 
-def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
-    from ..tracking import track_steps
+def _tracked_steps(src: FrameSource, store, label: str, progress: bool, kept=None):
+    from ..tracking import track_steps, track_windows
 
+    if kept is not None:
+        bar = Progress(label, len(kept) - 1, progress)
+        for X, D in track_windows(src, store, kept):
+            yield X, D
+            bar.step()
+        bar.close()
+        return
     bar = Progress(label, len(store), progress)
     for X, D, _ in track_steps(src, store):
         if X is None:
@@ -114,32 +121,37 @@ def _tracked_steps(src: FrameSource, store, label: str, progress: bool):
     bar.close()
 
 
-def _steps(src: FrameSource, store, label: str, progress: bool):
-    """(X, D) of every step: the identity for a dynamic mesh (store None), the tracking otherwise."""
-    return _dynamic_steps(src, label, progress) if store is None else _tracked_steps(src, store, label, progress)
+def _steps(src: FrameSource, store, label: str, progress: bool, kept=None):
+    """(X, D) of every step: the identity for a dynamic mesh (store None; src already the kept
+    frames), the tracking otherwise (kept: the frames a stride keeps, None: every frame)."""
+    if store is None:
+        return _dynamic_steps(src, label, progress)
+    return _tracked_steps(src, store, label, progress, kept)
 
 
-def _positions(src: FrameSource, store, n0: int):
-    """Positions at frames 1 .. N-1 of the frame-0 vertices (tracked for a registered sequence)."""
+def _positions(src: FrameSource, store, n0: int, kept=None):
+    """Positions of the frame-0 vertices at frames 1 .. N-1 (tracked for a registered sequence;
+    kept: only those frames, from the second on)."""
     if store is None:
         for k in range(1, len(src)):
             yield src.mesh(k)[0]
         return
     from ..tracking import tracks
 
+    wanted = set(kept) if kept is not None else None
     for k, track in enumerate(tracks(store, n0)):
-        if k > 0:
+        if k > 0 and (wanted is None or k in wanted):
             yield src.mesh(k)[0][track]
 
 
 def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False,
-                         point_noise: float = 0.0) -> int:
+                         point_noise: float = 0.0, kept=None) -> int:
     """The whole-sequence stage of a finished Segmenter (meshseq._core.finish_over_sequence):
     boundary relaxation (seg.params.relax_rounds rounds), whole-sequence merges
     (seg.params.merge_limit), whole-sequence splits (seg.params.splits), motions refitted. store
     is the MatchDir of a registered sequence, None for a dynamic mesh; point_noise the sigma of
-    the positions' noise (ThresholdEstimator's "sigma", 0 when unknown). Returns the number of
-    splits made."""
+    the positions' noise (ThresholdEstimator's "sigma", 0 when unknown); kept: the frames a
+    stride keeps of a registered sequence (None: every frame). Returns the number of splits made."""
     if not seg.params.whole_sequence():
         return 0
     bar = Progress("whole sequence", 0, progress)
@@ -148,8 +160,8 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
         bar.label, bar.total = stage, passes
         bar.step()
 
-    made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0)),
-                                      lambda: _steps(src, store, "", False), tick, registered=store is not None,
+    made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0), kept),
+                                      lambda: _steps(src, store, "", False, kept), tick, registered=store is not None,
                                       point_noise=point_noise)
     bar.close()
     return made
@@ -189,11 +201,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  positions drift across boundaries over the frames).
     stride       segment every stride-th frame (and the last); first frames and steps are given
                  as input frames. A dynamic mesh's labels hold for every frame; a registered
-                 sequence (matching "cpd") is matched between the kept frames and every frame
-                 between is labelled from the kept frame before it (matching/between.py); not
-                 with a saved matching. None: derived for a dynamic mesh (longer steps when the
-                 steps miss motions that the noise hides, segmentation/stride.py), 1 for a
-                 registered sequence.
+                 sequence is matched pair by pair as without a stride, each step between kept
+                 frames sums its pairs' displacements along the tracks, and every frame is
+                 labelled through the tracking. None: derived for a dynamic mesh (longer steps
+                 when the steps miss motions that the noise hides, segmentation/stride.py), 1
+                 for a registered sequence.
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -245,18 +257,14 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         mode = "identity" if is_dynamic(src) else "cpd"
     if stride is not None and (isinstance(stride, bool) or int(stride) != stride or stride < 1):
         raise ValueError("stride must be a whole number >= 1")
-    if stride is not None and stride > 1 and mode == "saved":
-        raise ValueError("stride needs frames to register: a saved matching pairs consecutive frames")
-    # With a stride, a registered sequence is matched between its kept frames (stride_frames).
     from .stride import FrameView, stride_frames
 
-    matched = FrameView(src, stride_frames(len(src), int(stride))) if mode == "cpd" and stride and stride > 1 else src
     tmp = None
     if mode == "cpd":
         tmp = tempfile.TemporaryDirectory(prefix="meshseq-match-")
-        store = match_sequence(matched, match_options or MatchOptions(), tmp.name, progress=progress)
-    if store is not None and store.doc["frames"] != len(matched):
-        raise _core.MeshError(f"{store.path}: matches {store.doc['frames']} frames, the input has {len(matched)}")
+        store = match_sequence(src, match_options or MatchOptions(), tmp.name, progress=progress)
+    if store is not None and store.doc["frames"] != len(src):
+        raise _core.MeshError(f"{store.path}: matches {store.doc['frames']} frames, the input has {len(src)}")
     error_derived = error is None
     if error is None:
         error = "difference" if mode == "identity" else "average"
@@ -273,10 +281,13 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     def run(k: int) -> Segmentation:
         """The segmentation of every k-th frame (k = 1: every frame)."""
         step_frames = stride_frames(len(src), k) if k > 1 else []
-        view = FrameView(src, step_frames) if k > 1 else src
+        # A dynamic mesh reads the kept frames only; a registered sequence is tracked through
+        # every pair, and each step between kept frames sums the pairs' displacements.
+        view = FrameView(src, step_frames) if k > 1 and store is None else src
+        kept = step_frames if k > 1 and store is not None else None
 
         def steps(label):
-            return _steps(view, store, label, progress)
+            return _steps(view, store, label, progress, kept)
 
         thresholds: dict[str, Any] = {}
         # Measured also when both thresholds are given, for a dynamic mesh: the split search
@@ -297,7 +308,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        finish_over_sequence(seg, view, store, V0, progress, point_noise=thresholds.get("sigma", 0.0))
+        finish_over_sequence(seg, view, store, V0, progress, point_noise=thresholds.get("sigma", 0.0), kept=kept)
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}
@@ -306,27 +317,20 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             counts = [len(V0)] * len(src)
         else:
             labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
-            bar = Progress("remapping", len(view), progress)
+            bar = Progress("remapping", len(src), progress)
             for k_, track in enumerate(tracks(store, len(V0))):
-                Vk, Fk = (V0, F0) if k_ == 0 else view.mesh(k_)
+                Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
                 lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
                 labels.append(lab.astype(np.int32))
                 for key in remap:
                     remap[key] += stats[key]
                 bar.step()
             bar.close()
-            if k > 1:  # the frames between the kept ones: each registered from the kept frame before it
-                from ..matching.between import labels_between
-
-                labels = labels_between(src, step_frames, labels, store, progress)
             counts = [len(lab) for lab in labels]
             extra["matching"].update({
                 "options": store.doc["options"], "smoothing": store.doc.get("smoothing"),
                 "pairs": store.doc["pairs"], "warnings": store.warnings,
                 "remapping": remap, "saved": store.path if saved else None})
-            if k > 1:
-                extra["matching"]["pairs_between"] = ("each frame between two kept ones registered from the kept "
-                                                      "frame before it, its labels carried over as at the kept frames")
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra), stride=k, step_frames=step_frames))
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
