@@ -7,6 +7,11 @@ frame-0 ARI against the truth, the cluster count and the start frames; then peak
 
   python benchmarks/bench_stride.py            # the sequences of docs/method.md's table, ~30 s
   python benchmarks/bench_stride.py --vertices 40000   # the 300-frame ones at 40k vertices
+  python benchmarks/bench_stride.py --registered       # a registered 40-frame tube at strides 1, 2, 4
+
+--registered: synthetic.unconstrained_tube(frames=40, stretch_rate=0.02, angle_step=2.25 deg),
+clean, matched once (CPD, two workers) and segmented from that matching at each stride; ARI per
+frame over all 40 frames, as docs/method.md gives it (about 40 s).
 """
 
 from __future__ import annotations
@@ -39,8 +44,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--noise", type=float, default=0.0005, help="sigma per coordinate, x diagonal (default 0.0005)")
     ap.add_argument("--vertices", type=int, default=None, help="vertices of every sequence (default: as listed)")
+    ap.add_argument("--registered", action="store_true", help="a registered sequence at strides 1, 2, 4 instead")
     args = ap.parse_args()
     warnings.simplefilter("ignore")
+    if args.registered:
+        registered()
+        return
     for name, kw in SEQUENCES:
         kw = dict(kw, noise=args.noise, **({"vertices": args.vertices} if args.vertices else {}))
         seq = synthetic.articulated_tube(**kw)
@@ -57,6 +66,30 @@ def main() -> None:
             print(f"  {label:12s} stride {k:3d}  {dt:6.2f} s  ARI {ari:.3f}  {n} clusters  starts {starts}")
         print(f"  derived / every frame: time x{rows[1][2] / rows[0][2]:.2f}, ARI {rows[0][3]:.3f} -> {rows[1][3]:.3f}",
               flush=True)
+    print(f"peak memory {peak_rss_mb():.0f} MB")
+
+
+def registered() -> None:
+    import tempfile
+
+    from meshseq.io.frames import FrameSource
+    from meshseq.matching.pair import MatchOptions
+    from meshseq.matching.sequence import match_sequence
+
+    seq = synthetic.unconstrained_tube(frames=40, stretch_rate=0.02, angle_step=np.radians(2.25), seed=0)
+    with tempfile.TemporaryDirectory() as d:
+        t = time.perf_counter()
+        match_sequence(FrameSource(seq.frames), MatchOptions(), d)
+        print(f"registered 40-frame tube, {len(seq.frames[0][0])} vertices in frame 0: matched in "
+              f"{time.perf_counter() - t:.1f} s (truth starts {seq.starts})")
+        for k in (1, 2, 4):
+            t = time.perf_counter()
+            r = meshseq.segment(seq.frames, matching=d, stride=k)
+            dt = time.perf_counter() - t
+            ari = np.mean([meshseq.adjusted_rand_index(r.labels[f], seq.parts[f]) for f in range(len(seq.frames))])
+            starts = sorted(r.cluster(c)["first_frame"] for c in r.final_clusters)
+            print(f"  stride {k}: segmented in {dt:.2f} s, ARI per frame {ari:.3f}, {len(r.final_clusters)} clusters, "
+                  f"starts {starts}", flush=True)
     print(f"peak memory {peak_rss_mb():.0f} MB")
 
 
