@@ -63,7 +63,7 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "between two, whose motion drifts from theirs by more than t_transf over the sequence, when "
                         "it gains more than the cheapest merge would lose (-1: while one pays, the default; a "
                         "registered sequence compares every step's motion)")
-    p.add_argument("--stride", type=int, default=None,
+    p.add_argument("--stride", type=int, default=None, metavar="K",
                    help="segment on steps of K frames (every K-th frame and the last); every frame is still "
                         "labelled (a registered sequence sums each step's pairs along the tracks). Default: derived "
                         "for a dynamic mesh, longer steps when the noise hides the motion of single steps; 1 for a "
