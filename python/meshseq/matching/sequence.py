@@ -38,9 +38,7 @@ def _load(spec):
     return read_mesh(spec) if isinstance(spec, str) else spec
 
 
-def match_task(task):
-    """(i, match_pair of frame `here` onto frame `there`, vertex count of `there`) for the task
-    (i, here, there, options); here and there: paths or (V, F) arrays."""
+def _work(task):
     i, here, there, options = task
     V, F = _load(here)
     Vn, Fn = _load(there)
@@ -143,7 +141,7 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir, tried
             replaced.add(i)
 
 
-def in_workers(work, tasks: list, options: MatchOptions, label: str, progress: bool, take) -> None:
+def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, take) -> None:
     """work(task) for every task, in parallel worker processes; take(*result) in task order."""
     bar = Progress(label, len(tasks), progress)
     n = _workers(options, len(tasks))
@@ -169,7 +167,7 @@ def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, p
         store.doc["vertex_counts"][i + 1] = n_next
         store.put(i, m)
 
-    in_workers(match_task, [(i, src.spec(i), src.spec(i + 1), options) for i in range(len(src) - 1)], options, label,
+    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options) for i in range(len(src) - 1)], options, label,
           progress, take)
 
 
@@ -191,7 +189,7 @@ def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progr
             kept.append(i)
 
     try:
-        in_workers(_work_predicted, tasks, options, "matching (predicted)", progress, take)
+        _pool(_work_predicted, tasks, options, "matching (predicted)", progress, take)
         for i in kept:
             store.adopt(staged, i)
     finally:
