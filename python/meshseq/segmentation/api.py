@@ -86,12 +86,19 @@ def is_dynamic(src: FrameSource) -> bool:
     return True
 
 
-def _dynamic_steps(src: FrameSource, label: str, progress: bool):
-    """(X, D) of each step of a dynamic mesh, reading one frame at a time."""
+def _frames(src: FrameSource, kept) -> list[int]:
+    """The frames a stride keeps (kept), or every frame of src (kept None)."""
+    return list(range(len(src))) if kept is None else list(kept)
+
+
+def _dynamic_steps(src: FrameSource, label: str, progress: bool, kept=None):
+    """(X, D) of each step of a dynamic mesh between consecutive frames of `kept` (None: every
+    frame), reading one frame at a time."""
+    frames = _frames(src, kept)
     V0, _ = src.mesh(0)
-    bar = Progress(label, len(src) - 1, progress)
+    bar = Progress(label, len(frames) - 1, progress)
     prev = V0
-    for k in range(1, len(src)):
+    for k in frames[1:]:
         V, _ = src.mesh(k)
         if len(V) != len(V0):
             raise _core.MeshError(f"{src.name(k)}: has {len(V)} vertices, frame 0 has {len(V0)} "
@@ -103,44 +110,36 @@ def _dynamic_steps(src: FrameSource, label: str, progress: bool):
 
 
 def _tracked_steps(src: FrameSource, store, label: str, progress: bool, kept=None):
-    from ..tracking import track_steps, track_windows
+    from ..tracking import track_windows
 
-    if kept is not None:
-        bar = Progress(label, len(kept) - 1, progress)
-        for X, D in track_windows(src, store, kept):
-            yield X, D
-            bar.step()
-        bar.close()
-        return
-    bar = Progress(label, len(store), progress)
-    for X, D, _ in track_steps(src, store):
-        if X is None:
-            break
+    frames = _frames(src, kept)
+    bar = Progress(label, len(frames) - 1, progress)
+    for X, D in track_windows(src, store, frames):
         yield X, D
         bar.step()
     bar.close()
 
 
 def _steps(src: FrameSource, store, label: str, progress: bool, kept=None):
-    """(X, D) of every step: the identity for a dynamic mesh (store None; src already the kept
-    frames), the tracking otherwise (kept: the frames a stride keeps, None: every frame)."""
+    """(X, D) of every step between consecutive frames of `kept` (the frames a stride keeps;
+    None: every frame): the identity for a dynamic mesh (store None), the tracking otherwise."""
     if store is None:
-        return _dynamic_steps(src, label, progress)
+        return _dynamic_steps(src, label, progress, kept)
     return _tracked_steps(src, store, label, progress, kept)
 
 
 def _positions(src: FrameSource, store, n0: int, kept=None):
-    """Positions of the frame-0 vertices at frames 1 .. N-1 (tracked for a registered sequence;
-    kept: only those frames, from the second on)."""
+    """Positions of the frame-0 vertices at the frames of `kept` from the second on (None:
+    frames 1 .. N-1), tracked for a registered sequence."""
+    wanted = set(_frames(src, kept)[1:])
     if store is None:
-        for k in range(1, len(src)):
+        for k in sorted(wanted):
             yield src.mesh(k)[0]
         return
     from ..tracking import tracks
 
-    wanted = set(kept) if kept is not None else None
     for k, track in enumerate(tracks(store, n0)):
-        if k > 0 and (wanted is None or k in wanted):
+        if k in wanted:
             yield src.mesh(k)[0][track]
 
 
@@ -151,7 +150,7 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
     (seg.params.merge_limit), whole-sequence splits (seg.params.splits), motions refitted. store
     is the MatchDir of a registered sequence, None for a dynamic mesh; point_noise the sigma of
     the positions' noise (ThresholdEstimator's "sigma", 0 when unknown); kept: the frames a
-    stride keeps of a registered sequence (None: every frame). Returns the number of splits made."""
+    stride keeps (None: every frame). Returns the number of splits made."""
     if not seg.params.whole_sequence():
         return 0
     bar = Progress("whole sequence", 0, progress)
@@ -257,7 +256,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         mode = "identity" if is_dynamic(src) else "cpd"
     if stride is not None and (isinstance(stride, bool) or int(stride) != stride or stride < 1):
         raise ValueError("stride must be a whole number >= 1")
-    from .stride import FrameView, stride_frames
+    from .stride import stride_frames
 
     tmp = None
     if mode == "cpd":
@@ -283,11 +282,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         step_frames = stride_frames(len(src), k) if k > 1 else []
         # A dynamic mesh reads the kept frames only; a registered sequence is tracked through
         # every pair, and each step between kept frames sums the pairs' displacements.
-        view = FrameView(src, step_frames) if k > 1 and store is None else src
-        kept = step_frames if k > 1 and store is not None else None
+        kept = step_frames or None
 
         def steps(label):
-            return _steps(view, store, label, progress, kept)
+            return _steps(src, store, label, progress, kept)
 
         thresholds: dict[str, Any] = {}
         # Measured also when both thresholds are given, for a dynamic mesh: the split search
@@ -308,7 +306,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         seg = _core.Segmenter(V0, F0, params)
         for X, D in steps("segmenting"):
             seg.add_step(X, D)
-        finish_over_sequence(seg, view, store, V0, progress, point_noise=thresholds.get("sigma", 0.0), kept=kept)
+        finish_over_sequence(seg, src, store, V0, progress, point_noise=thresholds.get("sigma", 0.0), kept=kept)
         labels0 = seg.labels().astype(np.int32)
 
         extra: dict[str, Any] = {"matching": {"mode": mode}}

@@ -21,26 +21,6 @@ from typing import Callable
 from .. import _core
 
 
-class FrameView:
-    """The frames `indices` of a FrameSource, as a FrameSource of their own."""
-
-    def __init__(self, src, indices: list[int]):
-        self.src, self.indices = src, list(indices)
-        self.paths = None if src.paths is None else [src.paths[k] for k in self.indices]
-
-    def __len__(self) -> int:
-        return len(self.indices)
-
-    def name(self, k: int) -> str:
-        return self.src.name(self.indices[k])
-
-    def spec(self, k: int):
-        return self.src.spec(self.indices[k])
-
-    def mesh(self, k: int):
-        return self.src.mesh(self.indices[k])
-
-
 def stride_frames(n: int, k: int) -> list[int]:
     """The frames of a sequence of n that stride k keeps: 0, k, 2k, ... and the last."""
     return list(_core.stride_frames(n, k))
@@ -57,7 +37,7 @@ def choose_stride(src, t_static: float, run: Callable[[int], object], first, dia
 
     gate = _core.stride_gate(frame_at, n, t_static)
     if not gate["try_strides"]:
-        _, how = _core.pick_stride(gate, n, [1], [0.0], diag)
+        _, how = _core.pick_stride(gate, n, [], [], diag)
         return 1, first, how
     ks = list(_core.strides(n))
     runs = {1: first}
