@@ -402,11 +402,8 @@ int main(int argc, char** argv) {
     if (!f || std::fwrite(json.data(), 1, json.size(), f) != json.size() || std::fclose(f) != 0)
       throw MeshError(o.out + ": cannot write segmentation.json");
     out.commit();
-    if (!o.quiet) {
-      std::size_t final_count = 0;
-      for (const auto& c : seg.clusters()) final_count += c.alive && c.size > 0;
-      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", files.size(), final_count, o.out.c_str());
-    }
+    if (!o.quiet)
+      std::fprintf(stderr, "%zu frames, %zu clusters -> %s\n", files.size(), final_kinds(seg).size(), o.out.c_str());
   } catch (const MeshError& e) {
     std::cerr << "meshseq-segment: " << e.what() << "\n";
     return 1;
