@@ -32,13 +32,20 @@ void feed(SequenceDates& d, const TriangleMesh& m, int steps, Extra extra) {
   }
 }
 
+// SequenceDates over the strip m cut into three rigid clusters 0, 1, 2 by `labels`, with the
+// first step and parent of each, the step error kError and the limit 1.
+SequenceDates three_rigid(const TriangleMesh& m, const std::vector<int>& labels, std::map<int, int> first,
+                          std::map<int, int> parent) {
+  return SequenceDates(Adjacency(m.V.size(), m.F), labels,
+                       {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, std::move(first),
+                       std::move(parent), kError, 1.0);
+}
+
 std::vector<DateChange> run(double extra, int from, int parent_first, int parent = 0, bool gap = false) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : gap && m.V[v].x() <= 6 ? 2 : 1;
-  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
-                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
-                  {{0, parent_first}, {1, 3}, {2, 0}}, {{0, -1}, {1, parent}, {2, -1}}, kError, 1.0);
+  SequenceDates d = three_rigid(m, labels, {{0, parent_first}, {1, 3}, {2, 0}}, {{0, -1}, {1, parent}, {2, -1}});
   feed(d, m, 5, [&](std::size_t v, int step) {
     return Eigen::Vector3d(0, 0, labels[v] == 1 && step >= from ? extra : 0.0);
   });
@@ -61,9 +68,7 @@ TEST_CASE("A child is not dated before its parent's first step", "[dates]") {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 2 ? 2 : m.V[v].x() <= 4 ? 0 : 1;
-  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
-                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
-                  {{0, 2}, {1, 3}, {2, 0}}, {{0, 2}, {1, 0}, {2, -1}}, kError, 1.0);
+  SequenceDates d = three_rigid(m, labels, {{0, 2}, {1, 3}, {2, 0}}, {{0, 2}, {1, 0}, {2, -1}});
   feed(d, m, 5, [&](std::size_t v, int) {
     return Eigen::Vector3d(0, 0, labels[v] == 1 ? 3.0 * kError * std::sqrt(2.0) : 0.0);
   });
@@ -103,9 +108,7 @@ TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? 1 : 2;
-  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
-                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
-                  {{0, 0}, {1, 3}, {2, 0}}, {{0, -1}, {1, 7}, {2, 0}}, kError, 1.0);
+  SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 3}, {2, 0}}, {{0, -1}, {1, 7}, {2, 0}});
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 5, [&](std::size_t v, int step) {
     return Eigen::Vector3d(0, 0, labels[v] == 1 || (labels[v] == 2 && step < 2) ? extra : 0.0);
@@ -130,9 +133,7 @@ std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped, int chi
     const bool a = x > 4 && x <= 8;
     labels[v] = x <= 4 ? 0 : (a == swapped ? 1 : 2);
   }
-  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
-                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
-                  {{0, 0}, {1, 2}, {2, child_first}}, {{0, -1}, {1, 0}, {2, 1}}, kError, 1.0);
+  SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 2}, {2, child_first}}, {{0, -1}, {1, 0}, {2, 1}});
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 6, [&](std::size_t v, int step) {
     const double x = m.V[v].x();
