@@ -1,4 +1,4 @@
-"""Generated articulated sequences with known parts and known start frames.
+"""A tube cut into a chain of parts, with known parts and known start frames.
 
 articulated_tube() builds one closed, connected surface (a capped tube along x) cut into
 parts along its length, and animates them as a kinematic chain:
@@ -20,21 +20,9 @@ of frame 0.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-
-@dataclass
-class SyntheticSequence:
-    """frames: list of (V, F); parts: (n,) int part of each vertex; kinds: per part
-    'static', 'stretched' or 'rigid' (its motion at the end); starts: per part, the step at
-    which its final motion group formed."""
-
-    frames: list[tuple[np.ndarray, np.ndarray]]
-    parts: np.ndarray
-    kinds: list[str]
-    starts: list[int]
+from .sequence import SyntheticSequence, UnconstrainedSequence, decimated
 
 
 def tube_mesh(length: float, radius: float, n_along: int, n_around: int,
@@ -145,21 +133,6 @@ def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noi
     return SyntheticSequence(frames=out, parts=part.astype(np.int32), kinds=kinds, starts=starts)
 
 
-@dataclass
-class UnconstrainedSequence:
-    """frames: list of (V, F), each meshed on its own; parts: per frame, the part of each of its
-    vertices; original: per frame, the vertex of the full-resolution dynamic sequence each
-    vertex is (its true position in every other frame); kinds, starts as SyntheticSequence;
-    dynamic: the full-resolution sequence it was cut from."""
-
-    frames: list[tuple[np.ndarray, np.ndarray]]
-    parts: list[np.ndarray]
-    original: list[np.ndarray]
-    kinds: list[str]
-    starts: list[int]
-    dynamic: SyntheticSequence
-
-
 def unconstrained_tube(frames: int = 10, vertices: int = 3000, spread: float = 0.25, seed: int = 0,
                        **kwargs) -> UnconstrainedSequence:
     """articulated_tube at twice the resolution, every frame decimated on its own.
@@ -169,17 +142,5 @@ def unconstrained_tube(frames: int = 10, vertices: int = 3000, spread: float = 0
     Decimation keeps original vertices (CGAL edge collapse), so the truth stays known.
     Other keyword arguments go to articulated_tube (noise applies to the full sequence).
     """
-    from . import _core
-
     dyn = articulated_tube(frames=frames, vertices=2 * vertices, seed=seed, **kwargs)
-    rng = np.random.default_rng(seed + 1)
-    out, parts, original = [], [], []
-    for k, (V, F) in enumerate(dyn.frames):
-        side = 1 if k % 2 == 0 else -1
-        target = int(vertices * (1 + side * spread / 2) * rng.uniform(0.97, 1.03))
-        Vd, Fd, orig = _core.decimate(V, F, target, int(rng.integers(2**31)))
-        out.append((Vd, Fd))
-        parts.append(dyn.parts[orig])
-        original.append(orig)
-    return UnconstrainedSequence(frames=out, parts=parts, original=original, kinds=dyn.kinds, starts=dyn.starts,
-                                 dynamic=dyn)
+    return decimated(dyn, vertices, spread, seed)

@@ -1,0 +1,55 @@
+"""What a generated sequence gives: its frames and the truth, and the same cut into frames
+meshed on their own (an unconstrained sequence)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class SyntheticSequence:
+    """frames: list of (V, F); parts: (n,) int part of each vertex; kinds: per part
+    'static', 'stretched' or 'rigid' (its motion at the end); starts: per part, the step at
+    which its final motion group formed."""
+
+    frames: list[tuple[np.ndarray, np.ndarray]]
+    parts: np.ndarray
+    kinds: list[str]
+    starts: list[int]
+
+
+@dataclass
+class UnconstrainedSequence:
+    """frames: list of (V, F), each meshed on its own; parts: per frame, the part of each of its
+    vertices; original: per frame, the vertex of the full-resolution dynamic sequence each
+    vertex is (its true position in every other frame); kinds, starts as SyntheticSequence;
+    dynamic: the full-resolution sequence it was cut from."""
+
+    frames: list[tuple[np.ndarray, np.ndarray]]
+    parts: list[np.ndarray]
+    original: list[np.ndarray]
+    kinds: list[str]
+    starts: list[int]
+    dynamic: SyntheticSequence
+
+
+def decimated(dyn: SyntheticSequence, vertices: int, spread: float, seed: int) -> UnconstrainedSequence:
+    """dyn with every frame decimated on its own (CGAL edge collapse, which keeps original
+    vertices, so the truth stays known). Frame k keeps about vertices x (1 +- spread/2)
+    vertices, alternating above and below, so consecutive frames differ by about `spread` and
+    their connectivities differ."""
+    from .. import _core
+
+    rng = np.random.default_rng(seed + 1)
+    out, parts, original = [], [], []
+    for k, (V, F) in enumerate(dyn.frames):
+        side = 1 if k % 2 == 0 else -1
+        target = int(vertices * (1 + side * spread / 2) * rng.uniform(0.97, 1.03))
+        Vd, Fd, orig = _core.decimate(V, F, target, int(rng.integers(2**31)))
+        out.append((Vd, Fd))
+        parts.append(dyn.parts[orig])
+        original.append(orig)
+    return UnconstrainedSequence(frames=out, parts=parts, original=original, kinds=dyn.kinds, starts=dyn.starts,
+                                 dynamic=dyn)

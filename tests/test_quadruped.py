@@ -1,0 +1,36 @@
+"""The galloping quadruped: a branching surface whose parts swing back and forth."""
+
+import numpy as np
+import pytest
+from meshseq import synthetic
+from meshseq.synthetic.isosurface import isosurface
+
+
+def edge_counts(F):
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), 1)
+    return np.unique(E, axis=0, return_counts=True)
+
+
+def test_isosurface_of_a_sphere_is_closed_and_faces_out():
+    V, F = isosurface(lambda p: np.linalg.norm(p, axis=1) - 1.0, [-1.2] * 3, [1.2] * 3, 30)
+    edges, counts = edge_counts(F)
+    assert np.all(counts == 2)                                    # closed, manifold
+    assert len(V) - len(edges) + len(F) == 2                      # a sphere's Euler characteristic
+    assert np.allclose(np.linalg.norm(V, axis=1), 1.0, atol=0.01)
+    volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6
+    assert volume == pytest.approx(4 / 3 * np.pi, rel=0.01)       # positive: faces point out
+
+
+def test_quadruped_truth():
+    seq = synthetic.quadruped(frames=12, vertices=4000, seed=2)
+    V, F = seq.frames[0]
+    _, counts = edge_counts(F)
+    assert np.all(counts == 2)
+    assert len(V) - len(counts) + len(F) == 2                     # one closed surface, genus 0
+    assert sorted(np.unique(seq.parts)) == list(range(len(synthetic.PART_NAMES)))
+    assert seq.kinds[0] == "static" and seq.starts[0] == 0
+    assert seq.kinds[synthetic.PART_NAMES.index("tail")] == "stretched"
+    assert all(1 <= s <= 6 for s in seq.starts[1:])
+    assert all(np.array_equal(f[1], F) for f in seq.frames)       # a dynamic mesh
+    body = seq.parts == 0
+    assert np.allclose(seq.frames[-1][0][body], V[body])          # the body never moves
