@@ -1,5 +1,6 @@
 """The galloping quadruped: a branching surface whose parts swing back and forth."""
 
+import meshseq
 import numpy as np
 import pytest
 from meshseq import synthetic
@@ -34,3 +35,20 @@ def test_quadruped_truth():
     assert all(np.array_equal(f[1], F) for f in seq.frames)       # a dynamic mesh
     body = seq.parts == 0
     assert np.allclose(seq.frames[-1][0][body], V[body])          # the body never moves
+
+
+@pytest.mark.parametrize("seed", [1, 3, 6])
+def test_swinging_legs_are_cut_and_dated_under_noise(seed):
+    """Noise of 0.1 % of the diagonal. On these gallops the steps had kept the older cluster on
+    a lower leg and dated its upper leg from the knee's start, or stopped dating a part back at
+    a pause of its swing (docs/method.md, "First steps over the sequence")."""
+    seq = synthetic.quadruped(noise=0.001, seed=seed)
+    result = meshseq.segment(seq.frames)
+    labels = result.labels[0]
+    assert meshseq.adjusted_rand_index(labels, seq.parts) >= 0.99
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
+        c = result.cluster(int(ids[counts.argmax()]))
+        name = synthetic.PART_NAMES[part]
+        assert c["kind"] == kind, name
+        assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"

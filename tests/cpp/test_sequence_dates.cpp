@@ -35,10 +35,10 @@ void feed(SequenceDates& d, const TriangleMesh& m, int steps, Extra extra) {
 // SequenceDates over the strip m cut into three rigid clusters 0, 1, 2 by `labels`, with the
 // first step and parent of each, the step error kError and the limit 1.
 SequenceDates three_rigid(const TriangleMesh& m, const std::vector<int>& labels, std::map<int, int> first,
-                          std::map<int, int> parent) {
+                          std::map<int, int> parent, int pause_steps = kPauseSteps) {
   return SequenceDates(Adjacency(m.V.size(), m.F), labels,
                        {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, std::move(first),
-                       std::move(parent), kError, 1.0);
+                       std::move(parent), kError, 1.0, pause_steps);
 }
 
 std::vector<DateChange> run(double extra, int from, int parent_first, int parent = 0, bool gap = false) {
@@ -120,28 +120,38 @@ TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[
 }
 
 namespace {
-// x <= 4: cluster 0 (first step 0), translating by (0, 0, 1) a step. From step 2 the rest (A:
-// 4 < x <= 8, B: x > 8) moves 3 bounds further along z, as one; from step 3 A alone also moves
-// 3 bounds along y, while B goes on. The steps made cluster 1 at step 2 and its child 2 at
+// x <= 4: cluster 0 (first step 0), translating by (0, 0, 1) a step. From step 2 A (4 < x <= 8)
+// and B (8 < x <= 10) move 3 bounds further along z, as one; from step 3 A alone also moves 3
+// bounds along y, while B goes on. The steps made cluster 1 at step 2 and its child 2 at
 // `child_first` (4: late, or 3: at the change); `swapped` gives cluster 1 the side that changed
-// (A) and the child B, as the steps can; else cluster 1 is B and the child A.
-std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped, int child_first = 4) {
+// (A) and the child B, as the steps can; else cluster 1 is B and the child A. The columns
+// x > 10 are cluster 3 (first step 0), moving with cluster 0: with `beyond`, B borders it, so
+// that each of A and B borders a cluster besides the other and the chain does not say which
+// went on; without it they belong to B, the end of the chain.
+std::pair<std::vector<DateChange>, std::vector<int>> chain(bool swapped, int child_first = 4, bool beyond = true) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) {
     const double x = m.V[v].x();
     const bool a = x > 4 && x <= 8;
-    labels[v] = x <= 4 ? 0 : (a == swapped ? 1 : 2);
+    labels[v] = x <= 4 ? 0 : beyond && x > 10 ? 3 : (a == swapped ? 1 : 2);
   }
-  SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 2}, {2, child_first}}, {{0, -1}, {1, 0}, {2, 1}});
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}, {3, ClusterKind::rigid}},
+                  {{0, 0}, {1, 2}, {2, child_first}, {3, 0}}, {{0, -1}, {1, 0}, {2, 1}, {3, -1}}, kError, 1.0,
+                  kPauseSteps);
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 6, [&](std::size_t v, int step) {
     const double x = m.V[v].x();
-    return Eigen::Vector3d(0, x > 4 && x <= 8 && step >= 3 ? extra : 0.0, x > 4 && step >= 2 ? extra : 0.0);
+    const bool moving = x > 4 && !(beyond && x > 10);
+    return Eigen::Vector3d(0, x > 4 && x <= 8 && step >= 3 ? extra : 0.0, moving && step >= 2 ? extra : 0.0);
   });
   auto changes = d.dates();
   return {changes, d.labels()};
 }
+
+// The label chain() should end with: A the child (2), B the parent (1), cluster 3 beyond.
+int went_on_label(double x, bool beyond) { return x <= 4 ? 0 : x <= 8 ? 2 : beyond && x > 10 ? 3 : 1; }
 }  // namespace
 
 TEST_CASE("A child dated back that went on with the shared motion trades vertices with its parent", "[dates]") {
@@ -152,10 +162,8 @@ TEST_CASE("A child dated back that went on with the shared motion trades vertice
     CHECK(changes[0].cluster == 2);
     CHECK(changes[0].to == 3);                         // A parted from B at step 3
     CHECK(changes[0].traded == (swapped ? 1 : -1));    // only the swapped labels trade
-    for (std::size_t v = 0; v < m.V.size(); ++v) {     // either way: B is 1, A (new at 3) is 2
-      const double x = m.V[v].x();
-      CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 2 : 1));
-    }
+    for (std::size_t v = 0; v < m.V.size(); ++v)       // either way: B is 1, A (new at 3) is 2
+      CHECK(labels[v] == went_on_label(m.V[v].x(), true));
   }
 }
 
@@ -167,9 +175,55 @@ TEST_CASE("A child cut at the change that went on with the shared motion trades 
   CHECK(changes[0].from == 3);
   CHECK(changes[0].to == 3);
   CHECK(changes[0].traded == 1);
-  for (std::size_t v = 0; v < m.V.size(); ++v) {
-    const double x = m.V[v].x();
-    CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 2 : 1));
-  }
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(labels[v] == went_on_label(m.V[v].x(), true));
   CHECK(chain(false, 3).first.empty());  // the right sides: nothing to do
+}
+
+TEST_CASE("At the end of a chain the side nearer the rest keeps the parent, whatever the motions", "[dates]") {
+  // Without cluster 3, B ends the chain: A, between it and cluster 0, holds the older motion
+  // (the upper leg, when the knee starts to bend), though it is the side whose motion changed.
+  const TriangleMesh m = test::grid(12, 2);
+  for (int child_first : {4, 3}) {
+    for (bool swapped : {true, false}) {
+      const auto [changes, labels] = chain(swapped, child_first, false);
+      // swapped: cluster 1 is A already and B, the child, is only dated back (when cut late);
+      // else the child A trades with B.
+      const std::size_t expected = swapped ? (child_first == 4 ? 1 : 0) : 1;
+      REQUIRE(changes.size() == expected);
+      if (expected) {
+        CHECK(changes[0].cluster == 2);
+        CHECK(changes[0].to == 3);
+        CHECK(changes[0].traded == (swapped ? -1 : 1));
+      }
+      for (std::size_t v = 0; v < m.V.size(); ++v) {  // either way: A is 1, B (new at 3) is 2
+        const double x = m.V[v].x();
+        CHECK(labels[v] == (x <= 4 ? 0 : x <= 8 ? 1 : 2));
+      }
+    }
+  }
+}
+
+TEST_CASE("Dating back passes over a pause of two steps, not three", "[dates]") {
+  // The child (x > 4) moves off its parent at steps 0 and 1, is still with it at the steps
+  // between, and is cut at step `cut`: two steps alike are a pause (dated 0), three end it. A
+  // registered sequence (pause_steps 0) stops at the first step alike.
+  for (int pause_steps : {kPauseSteps, 0}) {
+    for (int cut : {4, 5}) {
+      const TriangleMesh m = test::grid(12, 2);
+      std::vector<int> labels(m.V.size());
+      for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : 1;
+      SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, cut}}, {{0, -1}, {1, 0}}, pause_steps);
+      feed(d, m, cut + 2, [&](std::size_t v, int step) {
+        const bool off = step < 2 || step >= cut;
+        return Eigen::Vector3d(0, 0, labels[v] == 1 && off ? 3.0 * kError * std::sqrt(2.0) : 0.0);
+      });
+      const auto changes = d.dates();
+      if (cut == 4 && pause_steps == kPauseSteps) {
+        REQUIRE(changes.size() == 1);
+        CHECK(changes[0].to == 0);
+      } else {
+        CHECK(changes.empty());
+      }
+    }
+  }
 }

@@ -10,8 +10,12 @@
 namespace meshseq {
 
 SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
-                             std::map<int, int> parent_of, double error, double limit)
-    : labels_(std::move(labels)), adjacent_(adjacent_label_pairs(adj, labels_)), error_(error), limit_(limit) {
+                             std::map<int, int> parent_of, double error, double limit, int pause_steps)
+    : labels_(std::move(labels)),
+      adjacent_(adjacent_label_pairs(adj, labels_)),
+      error_(error),
+      limit_(limit),
+      pause_steps_(pause_steps) {
   if (!(error > 0.0)) throw std::invalid_argument("SequenceDates: the step error must be > 0");
   for (int id : labels_) {
     if (clusters_.count(id)) continue;
@@ -32,7 +36,7 @@ void SequenceDates::add_step(const std::vector<Eigen::Vector3d>& X, const std::v
   for (auto& [id, cl] : clusters_) cl.steps.push_back(S[id]);
 }
 
-bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_t j) const {
+bool SequenceDates::child_keeps_motion(const Cluster& c, const Cluster& p, std::size_t j) const {
   if (j < 1 || j >= c.steps.size()) return false;
   const FitSums& cj = c.steps[j];
   const FitSums& pj = p.steps[j];
@@ -42,6 +46,22 @@ bool SequenceDates::child_goes_on(const Cluster& c, const Cluster& p, std::size_
   const auto [child, parent] =
       shared_motion_residuals(c.steps[j - 1] + p.steps[j - 1], centres_[j - 1], cj, pj, centres_[j]);
   return parent > error_ * error_ && child < 0.5 * parent;
+}
+
+bool SequenceDates::child_goes_on(int id, const Cluster& c, const Cluster& p, std::size_t j) const {
+  const int side = chain_side(id, c.parent);
+  if (side == 0) return child_keeps_motion(c, p, j);
+  return side > 0 && ratio(c, p, j) > limit_;  // and the two parted at step j
+}
+
+int SequenceDates::chain_side(int child, int parent) const {
+  // A root (the cluster of frame 0, no parent) stands for the rest of the body.
+  bool child_out = false, parent_out = clusters_.at(parent).parent < 0;
+  for (const auto& [a, b] : adjacent_) {
+    if ((a == child && b != parent) || (b == child && a != parent)) child_out = true;
+    if ((a == parent && b != child) || (b == parent && a != child)) parent_out = true;
+  }
+  return child_out == parent_out ? 0 : child_out ? 1 : -1;
 }
 
 // The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
@@ -92,19 +112,24 @@ std::vector<DateChange> SequenceDates::dates() {
     if (against.empty()) continue;
     int to = c.first;
     double least = std::numeric_limits<double>::infinity();
+    int alike = 0;  // consecutive steps at which c moved as one of them
     for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= lowest; --j) {
       double r = std::numeric_limits<double>::infinity();
       for (const Cluster* q : against) r = std::min(r, ratio(c, *q, static_cast<std::size_t>(j)));
-      if (!(r > limit_)) break;
+      if (!(r > limit_)) {
+        if (++alike > pause_steps_) break;
+        continue;
+      }
+      alike = 0;
       to = j;
       least = std::min(least, r);
     }
-    // The side that went on with the motion the two shared (at the step before `to` they
-    // moved alike) keeps the parent: a child that did, dated back or not, trades vertices.
+    // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
+    // child that did, dated back or not, trades vertices.
     const bool trades = by_parent && c.kind == ClusterKind::rigid &&
                         p->second.kind == ClusterKind::rigid && p->second.first < to &&
                         !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
-                        child_goes_on(c, p->second, static_cast<std::size_t>(to));
+                        child_goes_on(id, c, p->second, static_cast<std::size_t>(to));
     if (to < c.first || trades) {
       DateChange change{id, c.first, to, to < c.first ? least : 0.0};
       if (trades) {

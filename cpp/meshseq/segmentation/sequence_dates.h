@@ -13,7 +13,15 @@
 //
 // (x_v the position at frame j; the bound of one step in SequenceMerge: each fit takes up at
 // most the error of its own vertices). Going back from the step before c's first step, as long
-// as r_j > limit and j is not before p's first step, c is dated j. Parents come before their
+// as r_j > limit and j is not before p's first step, c is dated j. A pause of at most
+// pause_steps steps with r_j within the limit is passed over: a part that swings back and
+// forth (a leg in a gallop) stops for a moment at each end of its swing, relative to its
+// neighbour as well, and that zero of the relative motion falls inside one step or on the
+// frame between two, leaving one or two steps of small motion (kPauseSteps = 2; three steps
+// alike end it). Only where the error is independent from vertex to vertex (a dynamic mesh:
+// a fit averages it away, and r_j stays far under the limit before a motion begins): a
+// registered sequence's error is smooth, one step of it can pass the bound over a small
+// cluster, and beyond a pause such steps date a part too early (pause_steps = 0 there). Parents come before their
 // children (a child's id is larger), so a parent dated earlier lets its child go further back.
 // Only against a parent that borders the child: a parent's model carried to vertices beyond
 // its neighbours is an extrapolation (a stretch's grows with the distance), and the region
@@ -27,19 +35,25 @@
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of, first_of, parent_of (cluster id -> kind, first step, parent id or
-//               -1), error (input units, > 0), limit.
+//               -1), error (input units, > 0), limit, pause_steps (see above).
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // dates()       the changes, by cluster id: {cluster, from, to, ratio, traded}, ratio the
 //               smallest r_j over the steps to .. from-1 (and over the neighbours).
 // labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
 //               at which it moved with its parent trades its vertices with the parent when it,
-//               not the parent, goes on at step j with the rigid motion the two shared at step
-//               j-1 (the side M leaves nearer, mean squared residual a vertex at most half the
-//               other's, which is over the step error squared): the steps can cut the two only
-//               after the change began, and keep the cluster's id on the side that changed.
-//               Both rigid, and the parent's first step before j; an entry with from = to
-//               when it only traded.
+//               not the parent, is the side that went on: the steps can cut the two only after
+//               the change began, and keep the cluster's id on the side that changed. Which
+//               side went on is read first from the chain of clusters: when exactly one of the
+//               two borders a cluster other than the other (or is a root: the cluster of
+//               frame 0 stands for the rest of the body), that one (a joint that starts to
+//               work sets apart what lies beyond it; the side nearer the rest of the body
+//               carries the older motion: the upper leg, not the lower, when the knee starts
+//               to bend). Else from the motion: the side that goes on at step j with the rigid
+//               motion the two shared at step j-1 (the side M leaves nearer, mean squared
+//               residual a vertex at most half the other's, which is over the step error
+//               squared). Both rigid, and the parent's first step before j; an entry with
+//               from = to when it only traded.
 // Memory: per step and cluster one FitSums.
 #pragma once
 #include <map>
@@ -60,10 +74,13 @@ struct DateChange {
   int traded = -1;  // the parent it traded vertices with (labels()), -1 none
 };
 
+// Steps of a pause in a relative motion that the dating passes over (see above).
+constexpr int kPauseSteps = 2;
+
 class SequenceDates {
  public:
   SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
-                std::map<int, int> parent_of, double error, double limit);
+                std::map<int, int> parent_of, double error, double limit, int pause_steps);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<DateChange> dates();
   const std::vector<int>& labels() const { return labels_; }
@@ -76,8 +93,15 @@ class SequenceDates {
     std::vector<FitSums> steps;  // per step, relative to that step's centre
   };
   double ratio(const Cluster& c, const Cluster& p, std::size_t step) const;
+  // Whether c (id), not its parent p, is the side that went on at step j: by chain_side when
+  // that decides (and then only if the two parted at step j), else by child_keeps_motion.
+  bool child_goes_on(int id, const Cluster& c, const Cluster& p, std::size_t j) const;
   // Whether c, not p, goes on at step j with the rigid motion the two shared at step j - 1.
-  bool child_goes_on(const Cluster& c, const Cluster& p, std::size_t j) const;
+  bool child_keeps_motion(const Cluster& c, const Cluster& p, std::size_t j) const;
+  // The side the chain of clusters says goes on: +1 the child (it borders a cluster other than
+  // the parent, the parent none), -1 the parent (the other way round), 0 neither or both. A
+  // parent without a parent of its own (the cluster of frame 0) counts as bordering the rest.
+  int chain_side(int child, int parent) const;
   void trade(int child, int parent);
 
   std::vector<int> labels_;
@@ -86,6 +110,7 @@ class SequenceDates {
   std::vector<Eigen::Vector3d> centres_;  // per step: the centre its sums are relative to
   double error_;
   double limit_;
+  int pause_steps_;
 };
 
 }  // namespace meshseq
