@@ -52,3 +52,14 @@ def test_swinging_legs_are_cut_and_dated_under_noise(seed):
         name = synthetic.PART_NAMES[part]
         assert c["kind"] == kind, name
         assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_a_lower_leg_that_starts_late_is_cut_on_a_clean_gallop(seed):
+    """Its knee starts at step 8 of 15: per step its leg stays within T_transf, and over the
+    sequence the split pays by the noise test, whose budget a clean sequence takes from
+    T_static's floor (docs/method.md, "Clean, the same test")."""
+    seq = synthetic.quadruped(seed=seed)
+    result = meshseq.segment(seq.frames)
+    assert len(result.final_clusters) == len(synthetic.PART_NAMES)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.999

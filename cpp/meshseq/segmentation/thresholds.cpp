@@ -133,7 +133,10 @@ Thresholds ThresholdEstimator::estimate() const {
   }
   t.vertex_steps = static_cast<double>(vertices_) * static_cast<double>(std::max<std::size_t>(steps_, 1));
   t.noise_factor = noise_factor(t.vertex_steps, inv_valence_);
-  t.sigma = t.noise / (noise_over_sigma_d(inv_valence_) * std::sqrt(2.0));  // sigma_D = sqrt 2 sigma
+  // sigma_D = sqrt 2 sigma. Never below what t_static's floor stands for (the noise a floor of
+  // 1e-5 x diag would be c x): a clean sequence measures a noise of 0, and its fits are exact
+  // only to that precision.
+  t.sigma = std::max(t.noise, 1e-5 * diag_ / t.noise_factor) / (noise_over_sigma_d(inv_valence_) * std::sqrt(2.0));
   t.t_static = std::max({t.noise_factor * t.noise, 1.285 * t.temporal, 1e-5 * diag_});
   std::vector<double> ring;
   for (const auto& s : pool_)

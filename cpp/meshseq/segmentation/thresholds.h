@@ -55,7 +55,7 @@ struct Thresholds {
   double t_transf = 0.0;
   double noise = 0.0;
   double noise_factor = 0.0;  // c above
-  double sigma = 0.0;         // the positions' noise per coordinate: noise / (1.538 sqrt 2 sqrt(1 + mean 1/k))
+  double sigma = 0.0;         // the positions' noise per coordinate: max(noise, 1e-5 diag / c) / (1.538 sqrt 2 sqrt(1 + mean 1/k))
   double vertex_steps = 0.0;  // N above
   double ring_p90 = 0.0;
   double temporal = 0.0;  // registered sequences only (0 otherwise)
