@@ -63,3 +63,20 @@ def test_a_lower_leg_that_starts_late_is_cut_on_a_clean_gallop(seed):
     result = meshseq.segment(seq.frames)
     assert len(result.final_clusters) == len(synthetic.PART_NAMES)
     assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.999
+
+
+def test_a_carried_gallop_keeps_its_first_cluster_on_the_body():
+    """The whole figure moves forward 2.5 % of its body length a frame. When a leg is cut off
+    the first cluster at step 5, the body is the piece that goes on with the carry: the spread
+    (E_T difference) had read the leg, off by a near-uniform offset, as explained as well, and
+    the body was dated 5 (docs/method.md, "Refinement")."""
+    seq = synthetic.quadruped(seed=3, carry=0.025)
+    result = meshseq.segment(seq.frames)
+    labels = result.labels[0]
+    assert meshseq.adjusted_rand_index(labels, seq.parts) >= 0.999
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
+        c = result.cluster(int(ids[counts.argmax()]))
+        name = synthetic.PART_NAMES[part]
+        assert c["kind"] == kind, name
+        assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"

@@ -213,12 +213,16 @@ void Segmenter::refine(const StepPoints& P, std::vector<char>& touched) {
     // of its kind, the one its previous motion explains best (for a rigid cluster: E_T under
     // it; matching error can push every piece over t_transf, and the piece whose motion went
     // on is still the closest); then the largest (its kind change recorded).
+    // How far the previous motion leaves a piece: E_T, but the mean residual where E_T is the
+    // spread (difference), which reads a piece the motion leaves off by a uniform offset (a part
+    // carried along, or moved apart by a translation) as explained.
+    const ErrorType off = p_.error == ErrorType::difference ? ErrorType::average : p_.error;
     int keep = -1, keep_rank = -1;
     double keep_score = 0.0;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const bool same = pieces[k].kind == c.kind;
       const double residual = same && c.kind == ClusterKind::rigid
-                                  ? residual_stats(c.motion, pieces[k].members, P.X, P.Y).error(p_.error)
+                                  ? residual_stats(c.motion, pieces[k].members, P.X, P.Y).error(off)
                                   : 0.0;
       const bool explained = same && residual <= p_.t_transf;
       const int rank = (pieces[k].members.size() >= min_size ? 4 : 0) + (explained ? 2 : same ? 1 : 0);

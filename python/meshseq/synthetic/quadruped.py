@@ -60,12 +60,14 @@ def _swing(angle: float) -> np.ndarray:
 
 
 def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: int = 0,
-              relief: float = 0.03) -> SyntheticSequence:
+              relief: float = 0.03, carry: float = 0.0) -> SyntheticSequence:
     """A dynamic mesh of `frames` frames and about `vertices` vertices; see the module doc.
 
     noise: Gaussian, independent per vertex and frame, sigma = noise x frame 0's bounding-box
     diagonal; relief: the bumps' amplitude (the body's radius is 0.35); seed: the motions, the
-    noise and the decimation. Parts are numbered as PART_NAMES.
+    noise and the decimation; carry: how far the whole figure moves forward (along x) a frame,
+    in body lengths (0: the body stays still, and is static; else it is rigid from step 0).
+    Parts are numbered as PART_NAMES.
     """
     g = np.random.default_rng(1000 + seed)
     motion = []  # per part: (start, amplitude or stretch a step, period)
@@ -111,8 +113,10 @@ def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: 
 
     def world(t: int) -> list[np.ndarray]:
         W = []
+        root = np.eye(4)
+        root[0, 3] = carry * 2.0 * t  # the body is 2 long
         for i, bone in enumerate(_BONES):
-            W.append((np.eye(4) if bone[4] is None else W[bone[4]]) @ local(i, t))
+            W.append((root if bone[4] is None else W[bone[4]]) @ local(i, t))
         return W
 
     Ws = [world(t) for t in range(frames)]
@@ -137,4 +141,7 @@ def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: 
         ref = (lambda t: np.eye(4)) if bone[4] is None else (lambda t, j=bone[4]: step(t, j))
         moved = [t for t in range(frames - 1) if not np.allclose(step(t, i), ref(t), atol=1e-12)]
         starts.append(moved[0] if moved else 0)
-    return SyntheticSequence(frames=out, parts=part, kinds=[b[5] for b in _BONES], starts=starts)
+    kinds = [b[5] for b in _BONES]
+    if carry:
+        kinds[0] = "rigid"
+    return SyntheticSequence(frames=out, parts=part, kinds=kinds, starts=starts)
