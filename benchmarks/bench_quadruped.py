@@ -40,41 +40,36 @@ def judge(r, parts: np.ndarray, starts: list[int]) -> tuple[int, list]:
     return ok, off
 
 
+def run(label: str, made) -> None:
+    """made yields (seed, frames, parts, starts), parts: the truth of the frames judged (frame 0
+    alone, or every frame); one line per sequence, then the totals."""
+    total = within = 0
+    aris = []
+    for seed, frames, parts, starts in made:
+        t = time.perf_counter()
+        r = meshseq.segment(frames)
+        dt = time.perf_counter() - t
+        ari = float(np.mean([meshseq.adjusted_rand_index(r.labels[k], truth) for k, truth in enumerate(parts)]))
+        ok, off = judge(r, parts[0], starts)
+        total += len(starts)
+        within += ok
+        aris.append(ari)
+        print(f"{label} seed {seed:2d}  {dt:5.2f} s  ARI {ari:.4f}  {len(r.final_clusters):2d} clusters  off: {off}",
+              flush=True)
+    print(f"{label}: mean ARI {np.mean(aris):.4f}, start frames within one {within} of {total}\n")
+
+
 def dynamic(seeds: int) -> None:
     for noise in (0.0, 0.001):
-        total = within = 0
-        aris = []
-        for seed in range(seeds):
-            seq = synthetic.quadruped(noise=noise, seed=seed)
-            t = time.perf_counter()
-            r = meshseq.segment(seq.frames)
-            dt = time.perf_counter() - t
-            ari = meshseq.adjusted_rand_index(r.labels[0], seq.parts)
-            ok, off = judge(r, seq.parts, seq.starts)
-            total += len(seq.starts)
-            within += ok
-            aris.append(ari)
-            print(f"noise {noise:.3%} seed {seed:2d}  {dt:5.2f} s  ARI {ari:.4f}  {len(r.final_clusters):2d} clusters"
-                  f"  off: {off}", flush=True)
-        print(f"noise {noise:.3%}: mean ARI {np.mean(aris):.4f}, start frames within one {within} of {total}\n")
+        made = ((seed, seq.frames, [seq.parts], seq.starts)
+                for seed in range(seeds) for seq in [synthetic.quadruped(noise=noise, seed=seed)])
+        run(f"noise {noise:.3%}", made)
 
 
 def registered(seeds: int) -> None:
-    total = within = 0
-    aris = []
-    for seed in range(seeds):
-        seq = synthetic.decimated(synthetic.quadruped(vertices=8000, seed=seed), 4000, 0.25, seed)
-        t = time.perf_counter()
-        r = meshseq.segment(seq.frames)
-        dt = time.perf_counter() - t
-        ari = float(np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(seq.frames))]))
-        ok, off = judge(r, seq.parts[0], seq.starts)
-        total += len(seq.starts)
-        within += ok
-        aris.append(ari)
-        print(f"registered seed {seed}  {dt:5.1f} s (matching included)  ARI {ari:.4f}  {len(r.final_clusters):2d} clusters"
-              f"  off: {off}", flush=True)
-    print(f"registered: mean ARI {np.mean(aris):.4f}, start frames within one {within} of {total}\n")
+    made = ((seed, seq.frames, seq.parts, seq.starts) for seed in range(seeds)
+            for seq in [synthetic.decimated(synthetic.quadruped(vertices=8000, seed=seed), 4000, 0.25, seed)])
+    run("registered (matching included)", made)
 
 
 def main() -> None:

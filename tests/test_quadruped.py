@@ -12,6 +12,16 @@ def edge_counts(F):
     return np.unique(E, axis=0, return_counts=True)
 
 
+def assert_every_part_of_its_kind_and_start(result, seq):
+    """The cluster holding most of each part is of the part's kind and starts within one step."""
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        ids, counts = np.unique(result.labels[0][seq.parts == part], return_counts=True)
+        c = result.cluster(int(ids[counts.argmax()]))
+        name = synthetic.PART_NAMES[part]
+        assert c["kind"] == kind, name
+        assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"
+
+
 def test_isosurface_of_a_sphere_is_closed_and_faces_out():
     V, F = isosurface(lambda p: np.linalg.norm(p, axis=1) - 1.0, [-1.2] * 3, [1.2] * 3, 30)
     edges, counts = edge_counts(F)
@@ -44,14 +54,8 @@ def test_swinging_legs_are_cut_and_dated_under_noise(seed):
     a pause of its swing (docs/method.md, "First steps over the sequence")."""
     seq = synthetic.quadruped(noise=0.001, seed=seed)
     result = meshseq.segment(seq.frames)
-    labels = result.labels[0]
-    assert meshseq.adjusted_rand_index(labels, seq.parts) >= 0.99
-    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
-        ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
-        c = result.cluster(int(ids[counts.argmax()]))
-        name = synthetic.PART_NAMES[part]
-        assert c["kind"] == kind, name
-        assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.99
+    assert_every_part_of_its_kind_and_start(result, seq)
 
 
 @pytest.mark.parametrize("seed", [3, 11])
@@ -72,11 +76,5 @@ def test_a_carried_gallop_keeps_its_first_cluster_on_the_body():
     the body was dated 5 (docs/method.md, "Refinement")."""
     seq = synthetic.quadruped(seed=3, carry=0.025)
     result = meshseq.segment(seq.frames)
-    labels = result.labels[0]
-    assert meshseq.adjusted_rand_index(labels, seq.parts) >= 0.999
-    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
-        ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
-        c = result.cluster(int(ids[counts.argmax()]))
-        name = synthetic.PART_NAMES[part]
-        assert c["kind"] == kind, name
-        assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.999
+    assert_every_part_of_its_kind_and_start(result, seq)

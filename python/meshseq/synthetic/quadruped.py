@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .isosurface import isosurface
-from .sequence import SyntheticSequence
+from .sequence import SyntheticSequence, first_steps, posed
 
 # name, joint (the end nearer the body), far end, radius, parent (index), kind
 _BONES = [
@@ -120,27 +120,8 @@ def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: 
         return W
 
     Ws = [world(t) for t in range(frames)]
-    hom = np.c_[V0, np.ones(len(V0))]
-    diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
-    rng = np.random.default_rng(seed)
-    out = []
-    for t in range(frames):
-        X = np.empty_like(V0)
-        for i in range(len(_BONES)):
-            sel = part == i
-            X[sel] = (hom[sel] @ Ws[t][i].T)[:, :3]
-        if noise > 0:
-            X = X + rng.normal(scale=noise * diag, size=X.shape)
-        out.append((X, F))
-
-    def step(t: int, i: int) -> np.ndarray:
-        return Ws[t + 1][i] @ np.linalg.inv(Ws[t][i])
-
-    starts = []
-    for i, bone in enumerate(_BONES):
-        ref = (lambda t: np.eye(4)) if bone[4] is None else (lambda t, j=bone[4]: step(t, j))
-        moved = [t for t in range(frames - 1) if not np.allclose(step(t, i), ref(t), atol=1e-12)]
-        starts.append(moved[0] if moved else 0)
+    out = posed(V0, F, part, Ws, noise, seed)
+    starts = first_steps(Ws, [b[4] for b in _BONES])
     kinds = [b[5] for b in _BONES]
     if carry:
         kinds[0] = "rigid"

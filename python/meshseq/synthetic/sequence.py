@@ -35,6 +35,41 @@ class UnconstrainedSequence:
     dynamic: SyntheticSequence
 
 
+def posed(V0: np.ndarray, F: np.ndarray, part: np.ndarray, worlds: list[list[np.ndarray]], noise: float,
+          seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The frames of a dynamic mesh: frame t moves every vertex of part k by worlds[t][k] (4x4),
+    plus Gaussian noise independent per vertex and frame, sigma = noise x V0's bounding-box
+    diagonal (drawn from seed)."""
+    diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
+    rng = np.random.default_rng(seed)
+    hom = np.c_[V0, np.ones(len(V0))]
+    out = []
+    for W in worlds:
+        V = np.empty_like(V0)
+        for k, M in enumerate(W):
+            sel = part == k
+            V[sel] = (hom[sel] @ M.T)[:, :3]
+        if noise > 0:
+            V = V + rng.normal(scale=noise * diag, size=V.shape)
+        out.append((V, F))
+    return out
+
+
+def first_steps(worlds: list[list[np.ndarray]], parent: list) -> list[int]:
+    """The truth's start of every part: the first step (the i of the frame pair (i, i+1)) at
+    which its motion differs from its parent's (parent[k], None: from no motion; the joint
+    between them starts to work), 0 if never."""
+    def step(t: int, k: int) -> np.ndarray:
+        return worlds[t + 1][k] @ np.linalg.inv(worlds[t][k])
+
+    starts = []
+    for k, p in enumerate(parent):
+        ref = (lambda t: np.eye(4)) if p is None else (lambda t, j=p: step(t, j))
+        moved = [t for t in range(len(worlds) - 1) if not np.allclose(step(t, k), ref(t), atol=1e-12)]
+        starts.append(moved[0] if moved else 0)
+    return starts
+
+
 def decimated(dyn: SyntheticSequence, vertices: int, spread: float, seed: int) -> UnconstrainedSequence:
     """dyn with every frame decimated on its own (CGAL edge collapse, which keeps original
     vertices, so the truth stays known). Frame k keeps about vertices x (1 +- spread/2)

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .sequence import SyntheticSequence, UnconstrainedSequence, decimated
+from .sequence import SyntheticSequence, UnconstrainedSequence, decimated, first_steps, posed
 
 
 def tube_mesh(length: float, radius: float, n_along: int, n_around: int,
@@ -106,29 +106,10 @@ def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noi
         return W
 
     Ws = [world(t) for t in range(frames)]
-    diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
-    rng = np.random.default_rng(seed)
-    out = []
-    hom = np.c_[V0, np.ones(len(V0))]
-    for t in range(frames):
-        V = np.empty_like(V0)
-        for k in range(parts):
-            sel = part == k
-            V[sel] = (hom[sel] @ Ws[t][k].T)[:, :3]
-        if noise > 0:
-            V = V + rng.normal(scale=noise * diag, size=V.shape)
-        out.append((V, F))
-
+    out = posed(V0, F, part, Ws, noise, seed)
     # Truth: a part starts where its step motion first differs from the part before it in
     # the chain (the joint between them starts to work); part 0 where it first moves.
-    def step(t: int, k: int) -> np.ndarray:
-        return Ws[t + 1][k] @ np.linalg.inv(Ws[t][k])
-
-    starts = []
-    for k in range(parts):
-        ref = (lambda t: np.eye(4)) if k == 0 else (lambda t, j=k - 1: step(t, j))
-        moved = [t for t in range(frames - 1) if not np.allclose(step(t, k), ref(t), atol=1e-12)]
-        starts.append(moved[0] if moved else 0)
+    starts = first_steps(Ws, [None] + list(range(parts - 1)))
     kinds = ["static", "stretched"] + ["rigid"] * (parts - 2)
     return SyntheticSequence(frames=out, parts=part.astype(np.int32), kinds=kinds, starts=starts)
 
