@@ -2,8 +2,9 @@
 
 Each generated sequence is segmented as made (in place) and carried and/or turned as a whole
 about its centre, a fixed amount a frame; printed: the ARI against the truth of each (frame 0 for
-a dynamic mesh, the mean over the frames for an unconstrained one), and the means with the
-in-place figure beside them (the peer run of the same script).
+a dynamic mesh, the mean over the frames for an unconstrained one) with the parts whose start
+frame it gives within one step, and the means with the in-place figure beside them (the peer run
+of the same script).
 
   --kind dynamic       synthetic.articulated_tube (12 frames, 4000 vertices; one mesh), seconds
   --kind unconstrained synthetic.unconstrained_tube (10 frames, 3000 vertices, every frame
@@ -14,6 +15,10 @@ The figures of docs/method.md ("Slow parts inside still clusters", "Slices of a 
   python benchmarks/bench_global_motion.py --kind dynamic --noise 0.002 --parts 4,5 --seeds 0,1
   python benchmarks/bench_global_motion.py --kind unconstrained --noise 0,0.001 --seeds 0,1,2 \\
       --motions 0.025:0,0:3,0.025:3,0.1:0
+
+and of "Refinement" (start frames of carried and turned tubes), about 5 s:
+
+  python benchmarks/bench_global_motion.py --kind dynamic --noise 0,0.001,0.002 --parts 4,5 --seeds 0,1
 """
 
 from __future__ import annotations
@@ -44,12 +49,21 @@ def moved(frames, carry: float, turn: float):
             for k, (V, F) in enumerate(frames)]
 
 
-def score(kind: str, seq, frames) -> float:
+def score(kind: str, seq, frames) -> tuple[float, int]:
+    """ARI against the truth, and how many parts' start frames the segmentation gives within one
+    step (the cluster holding most of each part at frame 0)."""
     if kind == "dynamic":
         r = meshseq.segment(frames)
-        return meshseq.adjusted_rand_index(r.labels[0], seq.parts)
-    r = meshseq.segment(frames, match_options=MatchOptions(workers=2))
-    return float(np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(frames))]))
+        ari, parts0 = meshseq.adjusted_rand_index(r.labels[0], seq.parts), seq.parts
+    else:
+        r = meshseq.segment(frames, match_options=MatchOptions(workers=2))
+        ari = float(np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(frames))]))
+        parts0 = seq.parts[0]
+    within = 0
+    for part, start in enumerate(seq.starts):
+        ids, n = np.unique(r.labels[0][parts0 == part], return_counts=True)
+        within += abs(r.cluster(int(ids[n.argmax()]))["first_frame"] - start) <= 1
+    return ari, within
 
 
 def main() -> None:
@@ -68,6 +82,7 @@ def main() -> None:
     print(f"{a.kind} tubes; columns: in place, then carry:turn " + " ".join(a.motions.split(",")))
     for noise in (float(n) for n in a.noise.split(",")):
         still, carried = [], []
+        within = starts = 0
         t0 = time.perf_counter()
         for n_parts in parts:
             for seed in seeds:
@@ -76,11 +91,15 @@ def main() -> None:
                 else:
                     seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=noise)
                 row = [score(a.kind, seq, seq.frames)] + [score(a.kind, seq, moved(seq.frames, c, t)) for c, t in motions]
-                still.append(row[0])
-                carried.extend(row[1:])
-                print(f"  noise {noise:g}, {n_parts} parts, seed {seed}: " + " ".join(f"{x:.3f}" for x in row), flush=True)
+                still.append(row[0][0])
+                carried.extend(x[0] for x in row[1:])
+                within += sum(x[1] for x in row)
+                starts += len(seq.starts) * len(row)
+                print(f"  noise {noise:g}, {n_parts} parts, seed {seed}: "
+                      + " ".join(f"{x:.3f} ({w}/{len(seq.starts)})" for x, w in row), flush=True)
         print(f"noise {noise:g}: moved mean {np.mean(carried):.3f} (lowest {min(carried):.3f}) against "
-              f"{np.mean(still):.3f} in place, {len(carried)} moved sequences, {time.perf_counter() - t0:.0f} s")
+              f"{np.mean(still):.3f} in place, {len(carried)} moved sequences; start frames within one "
+              f"{within} of {starts} (in place and moved), {time.perf_counter() - t0:.0f} s")
 
 
 if __name__ == "__main__":
