@@ -21,8 +21,9 @@
 // alike end it). Only where the error is independent from vertex to vertex (a dynamic mesh:
 // a fit averages it away, and r_j stays far under the limit before a motion begins): a
 // registered sequence's error is smooth, one step of it can pass the bound over a small
-// cluster, and beyond a pause such steps date a part too early (pause_steps = 0 there). Parents come before their
-// children (a child's id is larger), so a parent dated earlier lets its child go further back.
+// cluster, and beyond a pause such steps date a part too early (pause_steps = 0 there).
+// Parents come before their children (a child's id is larger), so a parent dated earlier lets
+// its child go further back.
 // Only against a parent that borders the child: a parent's model carried to vertices beyond
 // its neighbours is an extrapolation (a stretch's grows with the distance), and the region
 // around such a child is another cluster (a part cut from the stretched part's cluster
