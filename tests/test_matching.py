@@ -138,6 +138,30 @@ def test_match_pair_is_closer_with_patches_and_judges_cpd_itself(surfaces):
         MatchOptions(patch=1.0)
 
 
+def unweld(V, F, every=2):
+    """V and F with the corners of every other triangle moved to copies of their vertices,
+    appended after V (a mesh saved unwelded, or split along seams)."""
+    F = F.copy()
+    split = F[::every].ravel()
+    F[::every] = (len(V) + np.arange(len(split))).reshape(-1, 3)
+    return np.vstack([V, V[split]]), F, np.concatenate([np.arange(len(V)), split])
+
+
+def test_a_pair_saved_unwelded_is_matched_as_welded(surfaces):
+    """Vertices at one position are registered as one: every copy takes the map and the
+    displacement of its position, and a map lands on the first vertex of its position."""
+    A, FA, B, FB, diag = surfaces
+    Bt = rigid(B)
+    welded = match_pair(A, FA, Bt, FB, MatchOptions())
+    UA, UFA, of_a = unweld(A, FA)
+    UB, UFB, _ = unweld(Bt, FB, every=3)
+    unwelded = match_pair(UA, UFA, UB, UFB, MatchOptions())
+    assert len(unwelded.map) == len(UA)
+    np.testing.assert_array_equal(unwelded.map, welded.map[of_a])
+    np.testing.assert_array_equal(unwelded.displacement, welded.displacement[of_a])
+    assert unwelded.quality == welded.quality
+
+
 def test_cpd_with_outlier_weight_survives_outliers(surfaces):
     A, FA, B, FB, diag = surfaces
     X = bend(B)

@@ -228,3 +228,18 @@ def test_sequences_whose_steps_see_their_motion_keep_every_frame(clean_sequence)
     assert meshseq.segment(clean_sequence.frames).parameters["stride"] == 1
     seq = synthetic.articulated_tube(frames=12, vertices=4000, seed=0, **NOISY)
     assert meshseq.segment(seq.frames).parameters["stride"] == 1
+
+
+def test_a_sequence_saved_unwelded_is_segmented_as_welded(clean_sequence):
+    """Every triangle with its own three vertices (as STL saves a mesh): the adjacency takes
+    vertices at one position as one, so the surface stays connected (it was 11 clusters, ARI
+    0.62, and 50 times slower)."""
+    seq = clean_sequence
+    F = seq.frames[0][1]
+    corners = F.ravel()
+    frames = [(V[corners], np.arange(len(corners)).reshape(-1, 3)) for V, _ in seq.frames]
+    welded = meshseq.segment(seq.frames)
+    unwelded = meshseq.segment(frames)
+    assert len(unwelded.final_clusters) == len(welded.final_clusters)
+    assert meshseq.adjusted_rand_index(unwelded.labels[0], welded.labels[0][corners]) == 1.0
+    assert sorted(c["first_frame"] for c in unwelded.clusters) == sorted(c["first_frame"] for c in welded.clusters)

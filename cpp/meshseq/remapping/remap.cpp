@@ -42,7 +42,7 @@ std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>&
     }
   // Region growing on frame i's own mesh, one wave at a time so that the order of the
   // vertices does not bias the vote.
-  const Adjacency adj(n, frame.F);
+  const Adjacency adj(frame);
   std::vector<int> wave;
   for (std::size_t b = 0; b < n; ++b)
     if (label[b] < 0)

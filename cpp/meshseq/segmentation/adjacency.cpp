@@ -33,6 +33,39 @@ Adjacency::Adjacency(std::size_t n, const std::vector<std::array<int, 3>>& F) {
   nbr_.shrink_to_fit();
 }
 
+Adjacency::Adjacency(const TriangleMesh& m) {
+  const std::size_t n = m.V.size();
+  std::vector<int> order(n);
+  for (std::size_t v = 0; v < n; ++v) order[v] = static_cast<int>(v);
+  auto less = [&](int a, int b) {
+    const Eigen::Vector3d &p = m.V[a], &q = m.V[b];
+    return p.x() != q.x() ? p.x() < q.x() : p.y() != q.y() ? p.y() < q.y() : p.z() < q.z();
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return less(a, b) || (!less(b, a) && a < b); });
+  std::vector<int> rep(n);  // the first vertex at each position
+  bool welded = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool same = k > 0 && m.V[order[k]] == m.V[order[k - 1]];
+    rep[order[k]] = same ? rep[order[k - 1]] : order[k];
+    welded |= same;
+  }
+  if (!welded) {
+    *this = Adjacency(n, m.F);
+    return;
+  }
+  std::vector<std::array<int, 3>> F(m.F.size());
+  for (std::size_t f = 0; f < F.size(); ++f)
+    for (int k = 0; k < 3; ++k) F[f][k] = rep[m.F[f][k]];
+  const Adjacency base(n, F);  // between the first vertices of each position
+  std::vector<std::vector<int>> members(n);
+  for (std::size_t v = 0; v < n; ++v) members[rep[v]].push_back(static_cast<int>(v));
+  offsets_.assign(n + 1, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (int u : base.neighbours(rep[v])) nbr_.insert(nbr_.end(), members[u].begin(), members[u].end());
+    offsets_[v + 1] = static_cast<std::int64_t>(nbr_.size());
+  }
+}
+
 std::set<std::pair<int, int>> adjacent_label_pairs(const Adjacency& adj, const std::vector<int>& labels) {
   std::set<std::pair<int, int>> pairs;
   for (std::size_t v = 0; v < labels.size(); ++v)

@@ -18,7 +18,7 @@ Point3 pt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 Segmenter::Segmenter(const TriangleMesh& frame0, const Params& p)
-    : p_(p), mesh_(to_surface_mesh(frame0)), adj_(frame0.V.size(), frame0.F) {
+    : p_(p), mesh_(to_surface_mesh(frame0)), adj_(frame0) {
   if (frame0.V.empty()) throw std::invalid_argument("frame 0 has no vertex");
   centre_ = centroid(frame0.V);
   tracked_ = mesh_.add_property_map<VertexIndex, Point3>("v:tracked", Point3(0, 0, 0)).first;

@@ -22,7 +22,7 @@ double noise_over_sigma_d(double inv_valence) { return 1.5382 * std::sqrt(1.0 + 
 
 ThresholdEstimator::ThresholdEstimator(const TriangleMesh& frame0, bool registered, std::size_t sample,
                                        std::size_t reservoir)
-    : adj_(frame0.V.size(), frame0.F), diag_(bbox_diagonal(frame0.V)), registered_(registered),
+    : adj_(frame0), diag_(bbox_diagonal(frame0.V)), registered_(registered),
       vertices_(frame0.V.size()), cap_(reservoir) {
   const std::size_t n = frame0.V.size();
   const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, sample));

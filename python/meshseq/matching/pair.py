@@ -142,12 +142,44 @@ def flipped_area(R: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, n
     return float(area[against].sum() / total) if total > 0 else 0.0
 
 
+def welded(V: np.ndarray, F: np.ndarray):
+    """(W, FW, rep, first): W the distinct positions of V in the order they first occur, FW the
+    triangles over them, rep (n,) the row of W of every vertex, first the vertex of V each row
+    of W first is; (V, F, None, None) when no two vertices share a position."""
+    _, first, inverse = np.unique(V, axis=0, return_index=True, return_inverse=True)
+    if len(first) == len(V):
+        return V, F, None, None
+    order = np.argsort(first)
+    row = np.empty_like(order)
+    row[order] = np.arange(len(order))
+    rep = row[inverse.ravel()]
+    return V[first[order]], rep[F], rep, first[order]
+
+
 def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
                start: np.ndarray | None = None) -> PairMatch:
     """Match frame i (V, F) to frame i+1 (Vn, Fn); see the module doc. Points are weighted by
     their surface area, so that the registration does not depend on the sampling density.
     start: (n_i, 3) displacement the registration starts from (None: none; see
-    predicted_motion); the displacement returned is still P - V."""
+    predicted_motion); the displacement returned is still P - V. Vertices at exactly the same
+    position (a mesh saved unwelded, or split along its seams) are registered as one (welded):
+    each takes its position's map and displacement, and a map lands on the first vertex of its
+    position in frame i+1."""
+    W, FW, rep, first = welded(V, F)
+    Wn, FWn, _, first_n = welded(Vn, Fn)
+    if rep is None and first_n is None:
+        return _match_pair(V, F, Vn, Fn, options, start)
+    m = _match_pair(W, FW, Wn, FWn, options, None if start is None or rep is None else start[first])
+    if first_n is not None:
+        m.map = first_n[m.map].astype(np.int32)
+    if rep is not None:
+        m.map, m.displacement = m.map[rep], m.displacement[rep]
+    return m
+
+
+def _match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
+                start: np.ndarray | None = None) -> PairMatch:
+    """match_pair of welded frames."""
     moving = V if start is None else V + start
     reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
                          fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
