@@ -57,6 +57,12 @@ TriangleMesh to_mesh(const F64& V, const I32& F) {
   return m;
 }
 
+py::dict palette_dict(const std::map<int, Rgb>& pal) {
+  py::dict out;
+  for (const auto& [id, rgb] : pal) out[py::int_(id)] = py::make_tuple(rgb[0], rgb[1], rgb[2]);
+  return out;
+}
+
 py::array_t<double> from_points(const std::vector<Eigen::Vector3d>& P) {
   py::array_t<double> a({static_cast<py::ssize_t>(P.size()), static_cast<py::ssize_t>(3)});
   auto w = a.mutable_unchecked<2>();
@@ -187,7 +193,7 @@ PYBIND11_MODULE(_core, mod) {
 
   mod.def(
       "cluster_palette",
-      [](const I32& F, const I32& labels) {
+      [](const I32& F, const I32& labels, const std::optional<F64>& V) {
         std::vector<int> l(labels.data(), labels.data() + labels.size());
         if (F.ndim() != 2 || F.shape(1) != 3) throw std::invalid_argument("triangles must be an (m, 3) array");
         std::vector<std::array<int, 3>> tris;
@@ -198,12 +204,12 @@ PYBIND11_MODULE(_core, mod) {
               throw std::invalid_argument("triangle index out of range");
           tris.push_back({r(k, 0), r(k, 1), r(k, 2)});
         }
-        const auto pal = cluster_palette(Adjacency(l.size(), tris), l);
-        py::dict out;
-        for (const auto& [id, rgb] : pal) out[py::int_(id)] = py::make_tuple(rgb[0], rgb[1], rgb[2]);
-        return out;
+        if (!V) return palette_dict(cluster_palette(Adjacency(l.size(), tris), l));
+        TriangleMesh m{to_points(*V, "vertices"), std::move(tris)};
+        if (m.V.size() != l.size()) throw std::invalid_argument("one label per vertex");
+        return palette_dict(cluster_palette(Adjacency(m), l));  // vertices at one position as one
       },
-      py::arg("triangles"), py::arg("labels"),
+      py::arg("triangles"), py::arg("labels"), py::arg("vertices") = py::none(),
       "Colour of each cluster id (dict id -> (r, g, b)), adjacent clusters apart (Kelly's 20 colours).");
 
   mod.def(

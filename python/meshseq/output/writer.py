@@ -27,8 +27,8 @@ def preview_frames(n: int, count: int = 4) -> list[int]:
 
 def colour_lookup(result):
     """labels -> (n,3) uint8 colours: the palette of the final clusters on frame 0."""
-    _, F0 = result.frames.mesh(0)
-    palette = _core.cluster_palette(F0, np.asarray(result.labels[0], dtype=np.int32))
+    V0, F0 = result.frames.mesh(0)
+    palette = _core.cluster_palette(F0, np.asarray(result.labels[0], dtype=np.int32), V0)
     ids = np.array(sorted(palette), dtype=np.int64)
     table = np.array([palette[i] for i in ids], dtype=np.uint8).reshape(-1, 3)
 
