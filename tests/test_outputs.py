@@ -172,3 +172,24 @@ def test_cpp_executable_derives_the_same_stride(tmp_path):
     assert cpp["parameters"]["derived"]["stride"] == py.parameters["derived"]["stride"]
     assert cpp["final_clusters"] == py.final_clusters
     assert meshseq.adjusted_rand_index(py.labels[0], seq.parts) >= 0.95
+
+
+def test_both_programs_write_the_same_frames_of_an_unwelded_sequence(tmp_path):
+    """Every triangle on its own three vertices: both programs take the copies of a vertex as one
+    (for the segmentation and for the colours, adjacent clusters apart) and write the same PLY."""
+    from conftest import write_obj
+
+    seq = synthetic.articulated_tube(frames=8, vertices=1500, seed=1)
+    d = tmp_path / "seq"
+    d.mkdir()
+    for k, (V, F) in enumerate(seq.frames):
+        corners = F.ravel()
+        write_obj(d / f"frame_{k:02d}.obj", V[corners], np.arange(len(corners)).reshape(-1, 3))
+    for cmd, out in (([sys.executable, "-m", "meshseq", "segment"], "py"), (["meshseq-segment"], "c")):
+        proc = subprocess.run(cmd + [str(d), "-o", str(tmp_path / out), "--quiet"], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+    for k in (0, 7):
+        name = f"frame_{k:04d}.ply"
+        assert (tmp_path / "py" / "frames" / name).read_bytes() == (tmp_path / "c" / "frames" / name).read_bytes()
+    rec = read_ply_cluster(tmp_path / "py" / "frames" / "frame_0000.ply")
+    assert meshseq.adjusted_rand_index(rec["cluster"], seq.parts[seq.frames[0][1].ravel()]) == 1.0
