@@ -227,3 +227,22 @@ TEST_CASE("Dating back passes over a pause of two steps, not three", "[dates]") 
     }
   }
 }
+
+TEST_CASE("A child between its parent and the rest is dated against the rest", "[dates]") {
+  // x <= 4: the body (0, the root); 4 < x <= 8: the neck (2), cut at step 5 from the cluster of
+  // the head (1, x > 8, first step 1), which nods (y) from step 1 while the neck carries both
+  // (z) from step 3. Against the head the neck parts from step 1; against the body from 3.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? 2 : 1;
+  SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 1}, {2, 5}}, {{0, -1}, {1, 0}, {2, 1}});
+  const double extra = 3.0 * kError * std::sqrt(2.0);
+  feed(d, m, 6, [&](std::size_t v, int step) {
+    return Eigen::Vector3d(0, labels[v] == 1 && step >= 1 ? extra : 0.0, labels[v] != 0 && step >= 3 ? extra : 0.0);
+  });
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 2);
+  CHECK(changes[0].to == 3);
+  CHECK(changes[0].traded == -1);
+}

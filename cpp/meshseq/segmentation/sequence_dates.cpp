@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <limits>
 #include <stdexcept>
 
@@ -92,6 +93,25 @@ double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step
   return std::sqrt(d.sse(x) / S.n) / (error_ * std::sqrt(2.0));
 }
 
+std::pair<int, double> SequenceDates::date_back(const Cluster& c, const std::vector<const Cluster*>& against,
+                                                int lowest) const {
+  int to = c.first;
+  double least = std::numeric_limits<double>::infinity();
+  int alike = 0;  // consecutive steps at which c moved as one of them
+  for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= lowest && !against.empty(); --j) {
+    double r = std::numeric_limits<double>::infinity();
+    for (const Cluster* q : against) r = std::min(r, ratio(c, *q, static_cast<std::size_t>(j)));
+    if (!(r > limit_)) {
+      if (++alike > pause_steps_) break;
+      continue;
+    }
+    alike = 0;
+    to = j;
+    least = std::min(least, r);
+  }
+  return {to, least};
+}
+
 std::vector<DateChange> SequenceDates::dates() {
   std::vector<DateChange> out;
   for (auto& [id, c] : clusters_) {  // by id: parents first
@@ -110,26 +130,22 @@ std::vector<DateChange> SequenceDates::dates() {
         if (q != id && adjacent_.count({std::min(id, q), std::max(id, q)})) against.push_back(&cq);
     }
     if (against.empty()) continue;
-    int to = c.first;
-    double least = std::numeric_limits<double>::infinity();
-    int alike = 0;  // consecutive steps at which c moved as one of them
-    for (int j = std::min<int>(c.first, static_cast<int>(c.steps.size())) - 1; j >= lowest; --j) {
-      double r = std::numeric_limits<double>::infinity();
-      for (const Cluster* q : against) r = std::min(r, ratio(c, *q, static_cast<std::size_t>(j)));
-      if (!(r > limit_)) {
-        if (++alike > pause_steps_) break;
-        continue;
-      }
-      alike = 0;
-      to = j;
-      least = std::min(least, r);
-    }
+    auto [to, least] = date_back(c, against, lowest);
     // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
     // child that did, dated back or not, trades vertices.
     const bool trades = by_parent && c.kind == ClusterKind::rigid &&
                         p->second.kind == ClusterKind::rigid && p->second.first < to &&
                         !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
                         child_goes_on(id, c, p->second, static_cast<std::size_t>(to));
+    // A child nearer the rest of the body than its parent, the chain's end (a neck cut from the
+    // cluster of the head, which nodded first), that does not trade: its own motion is the one
+    // that parted from the rest of the body, and it is dated against its other neighbours.
+    if (by_parent && !trades && chain_side(id, c.parent) > 0) {
+      std::vector<const Cluster*> rest;
+      for (const auto& [q, cq] : clusters_)
+        if (q != id && q != c.parent && adjacent_.count({std::min(id, q), std::max(id, q)})) rest.push_back(&cq);
+      std::tie(to, least) = date_back(c, rest, 0);
+    }
     if (to < c.first || trades) {
       DateChange change{id, c.first, to, to < c.first ? least : 0.0};
       if (trades) {

@@ -32,7 +32,10 @@
 // bends, as a skinned leg does, and replace it: the dynamic horse's final clusters were cut
 // at steps 22-46 from clusters the steps had replaced, though every part gallops from step
 // 0), is dated against the final clusters that border it instead: back as long as its
-// motion parts from every one of them (r_j the smallest over them), down to step 0.
+// motion parts from every one of them (r_j the smallest over them), down to step 0. So is a
+// child that lies between its parent and the rest of the body (chain_side below: the parent
+// borders only it), unless the two trade: a neck cut from the cluster of a head that nodded
+// before the neck moved would be dated from the head's first nod.
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of, first_of, parent_of (cluster id -> kind, first step, parent id or
@@ -94,6 +97,9 @@ class SequenceDates {
     std::vector<FitSums> steps;  // per step, relative to that step's centre
   };
   double ratio(const Cluster& c, const Cluster& p, std::size_t step) const;
+  // c's first step going back while it parts from every one of `against` (pauses passed over),
+  // not before `lowest`; and the smallest r_j over those steps.
+  std::pair<int, double> date_back(const Cluster& c, const std::vector<const Cluster*>& against, int lowest) const;
   // Whether c (id), not its parent p, is the side that went on at step j: by chain_side when
   // that decides (and then only if the two parted at step j), else by child_keeps_motion.
   bool child_goes_on(int id, const Cluster& c, const Cluster& p, std::size_t j) const;
