@@ -41,6 +41,13 @@ SequenceDates three_rigid(const TriangleMesh& m, const std::vector<int>& labels,
                        std::move(parent), kError, 1.0, pause_steps);
 }
 
+// The strip's labels in three bands along x: 0 for x <= 4, `middle` to x <= 8, `end` beyond.
+std::vector<int> three_bands(const TriangleMesh& m, int middle, int end) {
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? middle : end;
+  return labels;
+}
+
 std::vector<DateChange> run(double extra, int from, int parent_first, int parent = 0, bool gap = false) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
@@ -106,8 +113,7 @@ TEST_CASE("A cluster is dated back only while it parts from every neighbour", "[
   // replaced), extra motion from step 0; x > 8: cluster 2, with cluster 1's motion at steps 0
   // and 1, then with cluster 0's. Cluster 1 parts from both only from step 2.
   const TriangleMesh m = test::grid(12, 2);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? 1 : 2;
+  const std::vector<int> labels = three_bands(m, 1, 2);
   SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 3}, {2, 0}}, {{0, -1}, {1, 7}, {2, 0}});
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 5, [&](std::size_t v, int step) {
@@ -233,8 +239,7 @@ TEST_CASE("A child between its parent and the rest is dated against the rest", "
   // the head (1, x > 8, first step 1), which nods (y) from step 1 while the neck carries both
   // (z) from step 3. Against the head the neck parts from step 1; against the body from 3.
   const TriangleMesh m = test::grid(12, 2);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : m.V[v].x() <= 8 ? 2 : 1;
+  const std::vector<int> labels = three_bands(m, 2, 1);
   SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 1}, {2, 5}}, {{0, -1}, {1, 0}, {2, 1}});
   const double extra = 3.0 * kError * std::sqrt(2.0);
   feed(d, m, 6, [&](std::size_t v, int step) {
