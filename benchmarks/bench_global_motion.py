@@ -29,6 +29,7 @@ import warnings
 
 import meshseq
 import numpy as np
+from common import majority_clusters
 from meshseq import synthetic
 from meshseq.matching.pair import MatchOptions
 
@@ -59,11 +60,8 @@ def score(kind: str, seq, frames) -> tuple[float, int]:
         r = meshseq.segment(frames, match_options=MatchOptions(workers=2))
         ari = float(np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(frames))]))
         parts0 = seq.parts[0]
-    within = 0
-    for part, start in enumerate(seq.starts):
-        ids, n = np.unique(r.labels[0][parts0 == part], return_counts=True)
-        within += abs(r.cluster(int(ids[n.argmax()]))["first_frame"] - start) <= 1
-    return ari, within
+    found = majority_clusters(r, parts0, len(seq.starts))
+    return ari, sum(abs(c["first_frame"] - start) <= 1 for c, start in zip(found, seq.starts))
 
 
 def main() -> None:

@@ -22,22 +22,17 @@ import warnings
 
 import meshseq
 import numpy as np
-from common import peak_rss_mb
+from common import majority_clusters, peak_rss_mb
 from meshseq import synthetic
 
 
 def judge(r, parts: np.ndarray, starts: list[int]) -> tuple[int, list]:
     """Start frames within one of the truth (the cluster holding most of each part), and the
     parts that are not."""
-    ok, off = 0, []
-    for i, start in enumerate(starts):
-        ids, n = np.unique(r.labels[0][parts == i], return_counts=True)
-        first = r.cluster(int(ids[n.argmax()]))["first_frame"]
-        if abs(first - start) <= 1:
-            ok += 1
-        else:
-            off.append((synthetic.PART_NAMES[i], start, first))
-    return ok, off
+    firsts = [c["first_frame"] for c in majority_clusters(r, parts, len(starts))]
+    off = [(synthetic.PART_NAMES[i], start, first) for i, (start, first) in enumerate(zip(starts, firsts))
+           if abs(first - start) > 1]
+    return len(starts) - len(off), off
 
 
 def run(label: str, made) -> None:

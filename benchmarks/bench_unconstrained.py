@@ -22,6 +22,7 @@ import time
 
 import meshseq
 import numpy as np
+from common import majority_clusters
 from meshseq import synthetic
 from meshseq.matching.pair import MatchOptions
 
@@ -31,12 +32,8 @@ def run(seq, options: MatchOptions) -> dict:
     r = meshseq.segment(seq.frames, match_options=options)
     wall = time.perf_counter() - t
     ari = np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(seq.frames))])
-    starts, kinds = [], []
-    for part in range(len(seq.starts)):
-        ids, n = np.unique(r.labels[0][seq.parts[0] == part], return_counts=True)
-        c = r.cluster(int(ids[n.argmax()]))
-        starts.append(c["first_frame"])
-        kinds.append(c["kind"])
+    found = majority_clusters(r, seq.parts[0], len(seq.starts))
+    starts, kinds = [c["first_frame"] for c in found], [c["kind"] for c in found]
     return {"ari": ari, "starts": starts, "kinds": kinds, "clusters": len(r.final_clusters), "wall": wall}
 
 

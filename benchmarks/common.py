@@ -24,6 +24,16 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def majority_clusters(r, parts0: np.ndarray, count: int) -> list[dict]:
+    """Per part 0 .. count-1, the cluster (its dict in r) holding most of the part's vertices at
+    frame 0 (parts0: the part of every frame-0 vertex)."""
+    out = []
+    for part in range(count):
+        ids, n = np.unique(r.labels[0][parts0 == part], return_counts=True)
+        out.append(r.cluster(int(ids[n.argmax()])))
+    return out
+
+
 @contextmanager
 def timed(store: dict, key: str):
     t = time.perf_counter()

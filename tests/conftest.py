@@ -16,6 +16,12 @@ def clean_sequence():
 NOISY = dict(noise=0.001, stretch_rate=0.15, angle_step=np.radians(15.0))
 
 
+def majority_cluster(result, seq, part):
+    """The cluster (its dict) holding most of the part's vertices at frame 0."""
+    ids, counts = np.unique(result.labels[0][seq.parts == part], return_counts=True)
+    return result.cluster(int(ids[counts.argmax()]))
+
+
 def write_obj(path, V, F):
     with open(path, "w") as f:
         for v in V:

@@ -3,6 +3,7 @@
 import meshseq
 import numpy as np
 import pytest
+from conftest import majority_cluster
 from meshseq import synthetic
 from meshseq.synthetic.isosurface import isosurface
 
@@ -15,8 +16,7 @@ def edge_counts(F):
 def assert_every_part_of_its_kind_and_start(result, seq):
     """The cluster holding most of each part is of the part's kind and starts within one step."""
     for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
-        ids, counts = np.unique(result.labels[0][seq.parts == part], return_counts=True)
-        c = result.cluster(int(ids[counts.argmax()]))
+        c = majority_cluster(result, seq, part)
         name = synthetic.PART_NAMES[part]
         assert c["kind"] == kind, name
         assert abs(c["first_frame"] - start) <= 1, f"{name}: first frame {c['first_frame']}, truth {start}"

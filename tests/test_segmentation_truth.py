@@ -3,14 +3,8 @@
 import meshseq
 import numpy as np
 import pytest
-from conftest import NOISY
+from conftest import NOISY, majority_cluster
 from meshseq import synthetic
-
-
-def majority_cluster(result, seq, part):
-    labels = result.labels[0]
-    ids, counts = np.unique(labels[seq.parts == part], return_counts=True)
-    return result.cluster(int(ids[counts.argmax()]))
 
 
 def test_clean_sequence_matches_truth(clean_sequence):

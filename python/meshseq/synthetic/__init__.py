@@ -6,7 +6,8 @@ the benchmarks.
     quadruped.py   quadruped: a branching figure whose legs, neck and head swing back and forth
     isosurface.py  marching tetrahedra, which meshes the quadruped
     sequence.py    SyntheticSequence, UnconstrainedSequence, decimated (every frame of a
-                   dynamic sequence decimated on its own)
+                   dynamic sequence decimated on its own); the transforms, posing and truth
+                   both generators share
 """
 
 from .quadruped import PART_NAMES, quadruped

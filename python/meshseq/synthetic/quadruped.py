@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .isosurface import isosurface
-from .sequence import SyntheticSequence, first_steps, posed
+from .sequence import SyntheticSequence, about, first_steps, posed, rotation
 
 # name, joint (the end nearer the body), far end, radius, parent (index), kind
 _BONES = [
@@ -44,19 +44,6 @@ def _segment_distance(P: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray
     ab = b - a
     t = np.clip(((P - a) @ ab) / (ab @ ab), 0.0, 1.0)
     return np.linalg.norm(P - (a + t[:, None] * ab), axis=1)
-
-
-def _about(L: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """4x4: the linear map L about the point p."""
-    M = np.eye(4)
-    M[:3, :3], M[:3, 3] = L, p - L @ p
-    return M
-
-
-def _swing(angle: float) -> np.ndarray:
-    """Rotation by angle about the y axis (fore and aft, for a figure along x)."""
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: int = 0,
@@ -107,9 +94,9 @@ def quadruped(frames: int = 16, vertices: int = 6000, noise: float = 0.0, seed: 
             return np.eye(4)
         if kind == "stretched":
             u = (B[i] - A[i]) / np.linalg.norm(B[i] - A[i])
-            return _about(np.eye(3) + amount * max(0, t - start) * np.outer(u, u), A[i])
+            return about(np.eye(3) + amount * max(0, t - start) * np.outer(u, u), A[i])
         angle = amount * np.sin(2 * np.pi * (t - start) / period) if t >= start else 0.0
-        return _about(_swing(angle), A[i])
+        return about(rotation("y", angle), A[i])  # fore and aft, for a figure along x
 
     def world(t: int) -> list[np.ndarray]:
         W = []

@@ -1,5 +1,6 @@
 """What a generated sequence gives: its frames and the truth, and the same cut into frames
-meshed on their own (an unconstrained sequence)."""
+meshed on their own (an unconstrained sequence); and what the generators pose their parts with
+(rotation, affine, about, posed) and read their truth by (first_steps)."""
 
 from __future__ import annotations
 
@@ -33,6 +34,26 @@ class UnconstrainedSequence:
     kinds: list[str]
     starts: list[int]
     dynamic: SyntheticSequence
+
+
+def rotation(axis: str, angle: float) -> np.ndarray:
+    """3x3 rotation by angle about the z axis ("z") or the y axis (any other)."""
+    c, s = np.cos(angle), np.sin(angle)
+    if axis == "z":
+        return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
+
+
+def affine(L: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """4x4: x -> L x + b."""
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = L, b
+    return M
+
+
+def about(L: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """4x4: the linear map L about the point p."""
+    return affine(L, p - L @ p)
 
 
 def posed(V0: np.ndarray, F: np.ndarray, part: np.ndarray, worlds: list[list[np.ndarray]], noise: float,

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .sequence import SyntheticSequence, UnconstrainedSequence, decimated, first_steps, posed
+from .sequence import SyntheticSequence, UnconstrainedSequence, about, affine, decimated, first_steps, posed, rotation
 
 
 def tube_mesh(length: float, radius: float, n_along: int, n_around: int,
@@ -49,23 +49,6 @@ def tube_mesh(length: float, radius: float, n_along: int, n_around: int,
     cap0 = np.stack([np.full(n_around, start), np.roll(ring0, -1), ring0], -1)
     cap1 = np.stack([np.full(n_around, end), ring1, np.roll(ring1, -1)], -1)
     return V, np.concatenate([F, cap0, cap1]).astype(np.int32)
-
-
-def _rot(axis: str, angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    if axis == "z":
-        return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
-
-
-def _affine(L: np.ndarray, b: np.ndarray) -> np.ndarray:
-    M = np.eye(4)
-    M[:3, :3], M[:3, 3] = L, b
-    return M
-
-
-def _about(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    return _affine(R, p - R @ p)
 
 
 def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noise: float = 0.0,
@@ -95,13 +78,13 @@ def articulated_tube(frames: int = 12, parts: int = 4, vertices: int = 4000, noi
     def world(t: int) -> list[np.ndarray]:
         """4x4 world transform of every part at frame t (part 1's is the stretch)."""
         s = 1.0 + stretch_rate * max(0, t - stretch_start)
-        W = [np.eye(4), _affine(np.diag([s, 1.0, 1.0]), np.array([seg_len * (1 - s), 0.0, 0.0]))]
-        push = _affine(np.eye(3), np.array([(s - 1) * seg_len, 0.0, 0.0]))
+        W = [np.eye(4), affine(np.diag([s, 1.0, 1.0]), np.array([seg_len * (1 - s), 0.0, 0.0]))]
+        push = affine(np.eye(3), np.array([(s - 1) * seg_len, 0.0, 0.0]))
         prev = push
         for k in range(2, parts):
             angle = angle_step * max(0, t - starts_own[k])
             joint = np.array([k * seg_len, 0.0, 0.0])
-            prev = prev @ _about(_rot(axes[k % 2], angle), joint)
+            prev = prev @ about(rotation(axes[k % 2], angle), joint)
             W.append(prev)
         return W
 
