@@ -49,20 +49,25 @@ bool SequenceDates::child_keeps_motion(const Cluster& c, const Cluster& p, std::
   return parent > error_ * error_ && child < 0.5 * parent;
 }
 
-bool SequenceDates::child_goes_on(int id, const Cluster& c, const Cluster& p, std::size_t j) const {
-  const int side = chain_side(id, c.parent);
+bool SequenceDates::child_goes_on(int side, const Cluster& c, const Cluster& p, std::size_t j) const {
   if (side == 0) return child_keeps_motion(c, p, j);
   return side > 0 && ratio(c, p, j) > limit_;  // and the two parted at step j
 }
 
 int SequenceDates::chain_side(int child, int parent) const {
   // A root (the cluster of frame 0, no parent) stands for the rest of the body.
-  bool child_out = false, parent_out = clusters_.at(parent).parent < 0;
-  for (const auto& [a, b] : adjacent_) {
-    if ((a == child && b != parent) || (b == child && a != parent)) child_out = true;
-    if ((a == parent && b != child) || (b == parent && a != child)) parent_out = true;
-  }
+  const bool child_out = !bordering(child, parent).empty();
+  const bool parent_out = clusters_.at(parent).parent < 0 || !bordering(parent, child).empty();
   return child_out == parent_out ? 0 : child_out ? 1 : -1;
+}
+
+bool SequenceDates::borders(int a, int b) const { return adjacent_.count({std::min(a, b), std::max(a, b)}) > 0; }
+
+std::vector<const SequenceDates::Cluster*> SequenceDates::bordering(int id, int except) const {
+  std::vector<const Cluster*> out;
+  for (const auto& [q, cq] : clusters_)
+    if (q != id && q != except && borders(id, q)) out.push_back(&cq);
+  return out;
 }
 
 // The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
@@ -120,32 +125,26 @@ std::vector<DateChange> SequenceDates::dates() {
     std::vector<const Cluster*> against;
     int lowest = 0;
     const auto p = clusters_.find(c.parent);
-    const bool by_parent = c.parent >= 0 && p != clusters_.end() && p->first != id &&
-                           adjacent_.count({std::min(id, c.parent), std::max(id, c.parent)});
+    const bool by_parent = c.parent >= 0 && p != clusters_.end() && p->first != id && borders(id, c.parent);
     if (by_parent) {
       against.push_back(&p->second);
       lowest = std::max(p->second.first, 0);
     } else {
-      for (const auto& [q, cq] : clusters_)
-        if (q != id && adjacent_.count({std::min(id, q), std::max(id, q)})) against.push_back(&cq);
+      against = bordering(id, -1);
     }
     if (against.empty()) continue;
     auto [to, least] = date_back(c, against, lowest);
+    const int side = by_parent ? chain_side(id, c.parent) : 0;
     // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
     // child that did, dated back or not, trades vertices.
     const bool trades = by_parent && c.kind == ClusterKind::rigid &&
                         p->second.kind == ClusterKind::rigid && p->second.first < to &&
                         !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
-                        child_goes_on(id, c, p->second, static_cast<std::size_t>(to));
+                        child_goes_on(side, c, p->second, static_cast<std::size_t>(to));
     // A child nearer the rest of the body than its parent, the chain's end (a neck cut from the
     // cluster of the head, which nodded first), that does not trade: its own motion is the one
     // that parted from the rest of the body, and it is dated against its other neighbours.
-    if (by_parent && !trades && chain_side(id, c.parent) > 0) {
-      std::vector<const Cluster*> rest;
-      for (const auto& [q, cq] : clusters_)
-        if (q != id && q != c.parent && adjacent_.count({std::min(id, q), std::max(id, q)})) rest.push_back(&cq);
-      std::tie(to, least) = date_back(c, rest, 0);
-    }
+    if (by_parent && !trades && side > 0) std::tie(to, least) = date_back(c, bordering(id, c.parent), 0);
     if (to < c.first || trades) {
       DateChange change{id, c.first, to, to < c.first ? least : 0.0};
       if (trades) {

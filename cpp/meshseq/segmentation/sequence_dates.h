@@ -100,15 +100,18 @@ class SequenceDates {
   // c's first step going back while it parts from every one of `against` (pauses passed over),
   // not before `lowest`; and the smallest r_j over those steps.
   std::pair<int, double> date_back(const Cluster& c, const std::vector<const Cluster*>& against, int lowest) const;
-  // Whether c (id), not its parent p, is the side that went on at step j: by chain_side when
-  // that decides (and then only if the two parted at step j), else by child_keeps_motion.
-  bool child_goes_on(int id, const Cluster& c, const Cluster& p, std::size_t j) const;
+  // Whether c, not its parent p, is the side that went on at step j: by `side` (chain_side's)
+  // when that decides (and then only if the two parted at step j), else by child_keeps_motion.
+  bool child_goes_on(int side, const Cluster& c, const Cluster& p, std::size_t j) const;
   // Whether c, not p, goes on at step j with the rigid motion the two shared at step j - 1.
   bool child_keeps_motion(const Cluster& c, const Cluster& p, std::size_t j) const;
   // The side the chain of clusters says goes on: +1 the child (it borders a cluster other than
   // the parent, the parent none), -1 the parent (the other way round), 0 neither or both. A
   // parent without a parent of its own (the cluster of frame 0) counts as bordering the rest.
   int chain_side(int child, int parent) const;
+  bool borders(int a, int b) const;
+  // The clusters that border cluster id, but for `except` (-1: none).
+  std::vector<const Cluster*> bordering(int id, int except) const;
   void trade(int child, int parent);
 
   std::vector<int> labels_;
