@@ -9,32 +9,67 @@ the same with `--patch 0 --no-predict` (CPD alone, as the paper), and with --res
 pass that registers every pair again from the motion before it (`--no-predict`).
 Needs no ../shared data.
 
-    python benchmarks/bench_unconstrained.py [--seeds 6] [--first-seed 0] [--skip-plain] [--rest] [--noise 0.001]
+    python benchmarks/bench_unconstrained.py [--seeds 6] [--first-seed 0] [--skip-plain] [--rest] [--noise 0.001] [--pairs]
 
 --noise adds Gaussian noise of that fraction of the diagonal to every coordinate of the
-full-resolution sequence before it is decimated (the generator's noise).
+full-resolution sequence before it is decimated (the generator's noise). --pairs also prints
+how well the matching itself follows each part: the mean distance of the matched displacements
+from the true ones, per part (fraction of the diagonal, over the pairs), and how much of the
+stretched part's stretch the matching recovers: per pair after the stretch starts, the slope of
+the matched displacement along the tube against the position along it, over the true slope
+(1: all of it; 0: the part moved as one rigid piece).
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
 
 import meshseq
 import numpy as np
 from common import majority_clusters
 from meshseq import synthetic
+from meshseq.io.frames import FrameSource
 from meshseq.matching.pair import MatchOptions
+from meshseq.matching.sequence import match_sequence
 
 
-def run(seq, options: MatchOptions) -> dict:
+def pair_errors(seq, store, truth) -> tuple[np.ndarray, float]:
+    """Per part, the mean distance of the matched displacements from the true ones over the
+    pairs (fraction of the diagonal); the mean, over the pairs in which part 1 stretches, of the
+    slope of the matched x displacement against x over part 1, over the true slope. truth: the
+    noise-free full-resolution sequence."""
+    V0 = seq.frames[0][0]
+    diag = float(np.linalg.norm(V0.max(0) - V0.min(0)))
+    parts = len(seq.kinds)
+    error, recovered = np.zeros(parts), []
+    for i in range(len(seq.frames) - 1):
+        o, part = seq.original[i], seq.parts[i]
+        X = truth.frames[i][0][o]
+        true = truth.frames[i + 1][0][o] - X
+        D = store.displacement(i)
+        off = np.linalg.norm(D - true, axis=1) / diag
+        error += [off[part == p].mean() for p in range(parts)]
+        s = part == 1
+        slope = np.polyfit(X[s, 0], true[s, 0], 1)[0]
+        if slope > 1e-3:
+            recovered.append(np.polyfit(X[s, 0], D[s, 0], 1)[0] / slope)
+    return error / (len(seq.frames) - 1), float(np.mean(recovered))
+
+
+def run(seq, options: MatchOptions, truth=None) -> dict:
     t = time.perf_counter()
-    r = meshseq.segment(seq.frames, match_options=options)
-    wall = time.perf_counter() - t
+    with tempfile.TemporaryDirectory(prefix="bench-match-") as folder:
+        store = match_sequence(FrameSource(seq.frames), options, folder)
+        r = meshseq.segment(seq.frames, matching=folder)
+        wall = time.perf_counter() - t
+        pairs = pair_errors(seq, store, truth) if truth is not None else None
     ari = np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(seq.frames))])
     found = majority_clusters(r, seq.parts[0], len(seq.starts))
     starts, kinds = [c["first_frame"] for c in found], [c["kind"] for c in found]
-    return {"ari": ari, "starts": starts, "kinds": kinds, "clusters": len(r.final_clusters), "wall": wall}
+    return {"ari": ari, "starts": starts, "kinds": kinds, "clusters": len(r.final_clusters), "wall": wall,
+            "pairs": pairs}
 
 
 def main():
@@ -44,26 +79,38 @@ def main():
     ap.add_argument("--skip-plain", action="store_true", help="no --patch 0 run")
     ap.add_argument("--rest", action="store_true", help="also without the start from the motion before (--no-predict)")
     ap.add_argument("--noise", type=float, default=0.0, help="noise, a fraction of the diagonal")
+    ap.add_argument("--pairs", action="store_true", help="also the matching's error per part and the stretch it recovers")
     args = ap.parse_args()
     modes = ([("patches", MatchOptions())] + ([("from rest", MatchOptions(predict=False))] if args.rest else [])
              + ([] if args.skip_plain else [("CPD alone", MatchOptions(patch=0.0, predict=False))]))
     totals = {name: [] for name, _ in modes}
     starts = {name: 0 for name, _ in modes}
+    kinds = {name: 0 for name, _ in modes}
+    recovered = {name: [] for name, _ in modes}
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     for seed in seeds:
         seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=args.noise)
+        truth = synthetic.articulated_tube(frames=10, vertices=6000, seed=seed) if args.pairs else None
         for name, options in modes:
-            m = run(seq, options)
+            m = run(seq, options, truth)
             totals[name].append(m["ari"])
             exact = sum(abs(a - b) <= 1 for a, b in zip(m["starts"], seq.starts))
             starts[name] += exact
+            kinds[name] += m["kinds"] == seq.kinds
             print(f"seed {seed} {name:9s}: ARI {m['ari']:.3f}, {m['clusters']} clusters, start frames "
                   f"{m['starts']} (truth {seq.starts}, {exact}/{len(seq.starts)} within one), kinds "
                   f"{'/'.join(k[:3] for k in m['kinds'])} (truth {'/'.join(k[:3] for k in seq.kinds)}), "
                   f"{m['wall']:.1f} s")
+            if m["pairs"] is not None:
+                error, got = m["pairs"]
+                recovered[name].append(got)
+                print(f"    matching: mean error per part {' / '.join(f'{100 * e:.3f}' for e in error)} % of the "
+                      f"diagonal, stretch recovered {got:.2f}")
     for name, scores in totals.items():
         print(f"{name}: mean ARI per frame over seeds {seeds[0]}-{seeds[-1]}: {np.mean(scores):.4f} "
-              f"(lowest {np.min(scores):.3f}), start frames within one {starts[name]} of {4 * len(seeds)}")
+              f"(lowest {np.min(scores):.3f}), start frames within one {starts[name]} of {4 * len(seeds)}, "
+              f"every part of its kind on {kinds[name]} of {len(seeds)}"
+              + (f", stretch recovered {np.mean(recovered[name]):.2f}" if recovered[name] else ""))
     names = list(totals)
     for other in names[1:]:
         print(f"ratio of means, patches / {other}: {np.mean(totals['patches']) / np.mean(totals[other]):.3f}")
