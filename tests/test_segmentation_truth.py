@@ -72,6 +72,9 @@ def test_the_side_of_a_sequence_split_that_goes_on_keeps_the_cluster():
     seq = synthetic.articulated_tube(frames=12, parts=5, vertices=4000, noise=0.001, seed=1)
     result = meshseq.segment(seq.frames)
     assert result.document["splits"]
+    # A split the relaxation after it took back is reported undone; this one holds.
+    for s in result.document["splits"]:
+        assert not s["undone"] and s["piece"] in result.final_clusters, s
     for part, start in enumerate(seq.starts):
         assert majority_cluster(result, seq, part)["first_frame"] == start, f"part {part}"
 

@@ -151,7 +151,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
       << (w.between < 0 ? std::string("null") : std::to_string(w.between))
       << ", \"within_noise\": " << (w.within_noise ? "true" : "false") << ", \"first_frame\": " << frame(w.first_frame)
       << ", \"gain\": " << num(w.gain / (d * d)) << ", \"weakest\": [" << w.weakest[0] << ", " << w.weakest[1]
-      << "], \"loss\": " << num(w.loss / (d * d)) << "}";
+      << "], \"loss\": " << num(w.loss / (d * d)) << ", \"undone\": " << (w.undone ? "true" : "false") << "}";
   });
   list(o, "moved_apart", seg.moving_pieces(), [&](const MovingPiece& m) {
     o << "{\"parent\": " << m.parent << ", \"piece\": " << m.piece << ", \"first_frame\": " << frame(m.first_frame)

@@ -61,6 +61,7 @@ struct Split {
   double gain = 0.0;     // squared error removed by the split
   int weakest[2] = {-1, -1};  // the adjacent pair whose merge loses least ...
   double loss = 0.0;     // ... and what it loses: the yardstick the gain must pass
+  bool undone = false;   // the boundary relaxation after it gave one side back to its neighbours
 };
 
 class PartSplit {

@@ -454,6 +454,11 @@ void Segmenter::apply_split(const std::vector<int>& labels, const Split& s) {
   adopt_labels(labels);
 }
 
+void Segmenter::mark_split_undone() {
+  if (splits_.empty()) throw std::logic_error("mark_split_undone: no split applied");
+  splits_.back().undone = true;
+}
+
 void Segmenter::apply_moving_piece(const std::vector<int>& labels, const MovingPiece& p) {
   if (p.piece != static_cast<int>(records_.size()) || p.parent < 0 || p.parent >= p.piece ||
       (records_[p.parent].kind != ClusterKind::static_ && records_[p.parent].kind != ClusterKind::rigid))

@@ -77,6 +77,8 @@ class Segmenter {
   // (its parent's kind, created at s.first_frame, which may precede the parent's own record:
   // the steps did not see it) and a creation event. Then refit the motions.
   void apply_split(const std::vector<int>& labels, const Split& s);
+  // The last split applied was undone (a side of it holds no vertex now): its report says so.
+  void mark_split_undone();
   // Take a moving piece of a static cluster or a rigid root (SequenceStatic) with the labels that give it
   // p.piece, the next record id: a rigid record created at p.first_frame, and its creation
   // event (SequenceKinds may then find it stretched).

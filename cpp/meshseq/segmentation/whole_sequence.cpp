@@ -166,7 +166,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   const auto labels0 = seg.labels();
   const std::size_t clusters = std::set<int>(labels0.begin(), labels0.end()).size();
   const std::size_t cap = p.splits < 0 ? clusters : static_cast<std::size_t>(p.splits);
-  while (splits.size() < cap) {
+  for (std::size_t tries = 0; tries < cap; ++tries) {  // undone splits count: the bound of the search
     PartSplit search(seg.adjacency(), seg.labels(), kinds_of(seg), X0, static_cast<int>(seg.clusters().size()),
                     min_size, p.t_transf, 10, registered ? 0.0 : 6.0 * point_noise * point_noise);
     bool more = true;
@@ -183,9 +183,20 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       // dated at the split's first step, is the side whose motion changed there).
       trade_labels(labels, search.split()->piece, search.split()->parent);
     }
+    const std::vector<int> before = seg.labels();
     seg.apply_split(labels, *search.split());
-    splits.push_back(*search.split());
     relax();
+    // The relaxation may give a side of the split back to its neighbours. Then no split was
+    // made; and when nothing else changed, the search would find the same split again (a
+    // 40-frame registered tube repeated one five times, as many as it has clusters).
+    const std::vector<int>& after = seg.labels();
+    const auto holds = [&](int id) { return std::find(after.begin(), after.end(), id) != after.end(); };
+    if (holds(search.split()->piece) && holds(search.split()->parent)) {
+      splits.push_back(*search.split());
+    } else {
+      seg.mark_split_undone();
+      if (after == before) break;
+    }
   }
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
