@@ -10,6 +10,7 @@ pass that registers every pair again from the motion before it (`--no-predict`).
 Needs no ../shared data.
 
     python benchmarks/bench_unconstrained.py [--seeds 6] [--first-seed 0] [--skip-plain] [--rest] [--noise 0.001] [--pairs]
+                                             [--frames 10]
 
 --noise adds Gaussian noise of that fraction of the diagonal to every coordinate of the
 full-resolution sequence before it is decimated (the generator's noise). --pairs also prints
@@ -17,7 +18,10 @@ how well the matching itself follows each part: the mean distance of the matched
 from the true ones, per part (fraction of the diagonal, over the pairs), and how much of the
 stretched part's stretch the matching recovers: per pair after the stretch starts, the slope of
 the matched displacement along the tube against the position along it, over the true slope
-(1: all of it; 0: the part moved as one rigid piece).
+(1: all of it; 0: the part moved as one rigid piece). --frames N makes the tubes N frames long
+with the same motion in all: each frame moves N / 10 times less, and every part starts at the
+same fraction of the sequence (a capture at a higher frame rate); each line then also gives the
+whole-sequence splits made and those the relaxation after them took back (undone).
 """
 
 from __future__ import annotations
@@ -58,6 +62,15 @@ def pair_errors(seq, store, truth) -> tuple[np.ndarray, float]:
     return error / (len(seq.frames) - 1), float(np.mean(recovered))
 
 
+def tube(frames: int, seed: int, vertices: int, noise: float = 0.0, registered: bool = True):
+    """The generated tube of `frames` frames with the motion of the default 10 (module doc)."""
+    slower = frames / 10
+    kw = dict(frames=frames, seed=seed, noise=noise, stretch_rate=0.08 / slower, angle_step=np.radians(9.0) / slower,
+              stretch_start=round(2 * slower), rotate_start=round(4 * slower), bend_start=round(6 * slower))
+    return (synthetic.unconstrained_tube(vertices=vertices, **kw) if registered
+            else synthetic.articulated_tube(vertices=2 * vertices, **kw))
+
+
 def run(seq, options: MatchOptions, truth=None) -> dict:
     t = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="bench-match-") as folder:
@@ -68,8 +81,9 @@ def run(seq, options: MatchOptions, truth=None) -> dict:
     ari = np.mean([meshseq.adjusted_rand_index(r.labels[k], seq.parts[k]) for k in range(len(seq.frames))])
     found = majority_clusters(r, seq.parts[0], len(seq.starts))
     starts, kinds = [c["first_frame"] for c in found], [c["kind"] for c in found]
+    splits = r.document["splits"]
     return {"ari": ari, "starts": starts, "kinds": kinds, "clusters": len(r.final_clusters), "wall": wall,
-            "pairs": pairs}
+            "pairs": pairs, "splits": (sum(not s["undone"] for s in splits), sum(s["undone"] for s in splits))}
 
 
 def main():
@@ -79,6 +93,7 @@ def main():
     ap.add_argument("--skip-plain", action="store_true", help="no --patch 0 run")
     ap.add_argument("--rest", action="store_true", help="also without the start from the motion before (--no-predict)")
     ap.add_argument("--noise", type=float, default=0.0, help="noise, a fraction of the diagonal")
+    ap.add_argument("--frames", type=int, default=10, help="frames a tube, the same motion in all")
     ap.add_argument("--pairs", action="store_true", help="also the matching's error per part and the stretch it recovers")
     args = ap.parse_args()
     modes = ([("patches", MatchOptions())] + ([("from rest", MatchOptions(predict=False))] if args.rest else [])
@@ -89,8 +104,8 @@ def main():
     recovered = {name: [] for name, _ in modes}
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     for seed in seeds:
-        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=args.noise)
-        truth = synthetic.articulated_tube(frames=10, vertices=6000, seed=seed) if args.pairs else None
+        seq = tube(args.frames, seed, 3000, args.noise)
+        truth = tube(args.frames, seed, 3000, registered=False) if args.pairs else None
         for name, options in modes:
             m = run(seq, options, truth)
             totals[name].append(m["ari"])
@@ -100,7 +115,8 @@ def main():
             print(f"seed {seed} {name:9s}: ARI {m['ari']:.3f}, {m['clusters']} clusters, start frames "
                   f"{m['starts']} (truth {seq.starts}, {exact}/{len(seq.starts)} within one), kinds "
                   f"{'/'.join(k[:3] for k in m['kinds'])} (truth {'/'.join(k[:3] for k in seq.kinds)}), "
-                  f"{m['wall']:.1f} s")
+                  f"{m['wall']:.1f} s"
+                  + (f", splits {m['splits'][0]} made, {m['splits'][1]} undone" if args.frames != 10 else ""))
             if m["pairs"] is not None:
                 error, got = m["pairs"]
                 recovered[name].append(got)

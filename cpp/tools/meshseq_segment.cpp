@@ -343,7 +343,8 @@ int main(int argc, char** argv) {
     std::string how;
     Run chosen = segment_frames(o, po, frames, stride_frames(n, k), f0, unit);
     if (!o.stride && matched) {
-      how = "1: not derived for a registered sequence (it would be registered once per stride tried)";
+      how = "1: not derived for a registered sequence (the tracking's drift fills the error that "
+          "chooses it, alike for every stride; docs/method.md)";
     } else if (!o.stride) {
       const FrameVertices at = [&](std::size_t f) { return f == 0 ? f0.V : frame(frames, f, f0).V; };
       const StrideGate gate = strides_worth_trying(at, n, chosen.seg->params().t_static);

@@ -351,7 +351,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         first = run(1)
         if mode != "identity":
             first.document["parameters"]["derived"]["stride"] = (
-                "1: not derived for a registered sequence (it would be registered once per stride tried)")
+                "1: not derived for a registered sequence (the tracking's drift fills the error "
+                "that chooses it, alike for every stride; docs/method.md)")
             return first
         from .stride import choose_stride
 
