@@ -10,7 +10,7 @@ pass that registers every pair again from the motion before it (`--no-predict`).
 Needs no ../shared data.
 
     python benchmarks/bench_unconstrained.py [--seeds 6] [--first-seed 0] [--skip-plain] [--rest] [--noise 0.001] [--pairs]
-                                             [--frames 10]
+                                             [--frames 10] [--all-roughness]
 
 --noise adds Gaussian noise of that fraction of the diagonal to every coordinate of the
 full-resolution sequence before it is decimated (the generator's noise). --pairs also prints
@@ -22,6 +22,8 @@ the matched displacement along the tube against the position along it, over the 
 with the same motion in all: each frame moves N / 10 times less, and every part starts at the
 same fraction of the sequence (a capture at a higher frame rate); each line then also gives the
 whole-sequence splits made and those the relaxation after them took back (undone).
+--all-roughness adds a run whose smoothing is decided on the roughness of every pair instead of
+ROUGHNESS_PAIRS of them (matching/sequence.py): the peer of that sample, its time and labels.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ import tempfile
 import time
 
 import meshseq
+import meshseq.matching.sequence as matching_sequence
 import numpy as np
 from common import majority_clusters
 from meshseq import synthetic
@@ -71,10 +74,15 @@ def tube(frames: int, seed: int, vertices: int, noise: float = 0.0, registered: 
             else synthetic.articulated_tube(vertices=2 * vertices, **kw))
 
 
-def run(seq, options: MatchOptions, truth=None) -> dict:
+def run(seq, options: MatchOptions, truth=None, every_roughness: bool = False) -> dict:
     t = time.perf_counter()
+    sample = matching_sequence.ROUGHNESS_PAIRS
     with tempfile.TemporaryDirectory(prefix="bench-match-") as folder:
-        store = match_sequence(FrameSource(seq.frames), options, folder)
+        matching_sequence.ROUGHNESS_PAIRS = len(seq.frames) if every_roughness else sample
+        try:
+            store = match_sequence(FrameSource(seq.frames), options, folder)
+        finally:
+            matching_sequence.ROUGHNESS_PAIRS = sample
         r = meshseq.segment(seq.frames, matching=folder)
         wall = time.perf_counter() - t
         pairs = pair_errors(seq, store, truth) if truth is not None else None
@@ -94,24 +102,29 @@ def main():
     ap.add_argument("--rest", action="store_true", help="also without the start from the motion before (--no-predict)")
     ap.add_argument("--noise", type=float, default=0.0, help="noise, a fraction of the diagonal")
     ap.add_argument("--frames", type=int, default=10, help="frames a tube, the same motion in all")
+    ap.add_argument("--all-roughness", action="store_true", help="also a run reading every pair's roughness")
     ap.add_argument("--pairs", action="store_true", help="also the matching's error per part and the stretch it recovers")
     args = ap.parse_args()
-    modes = ([("patches", MatchOptions())] + ([("from rest", MatchOptions(predict=False))] if args.rest else [])
-             + ([] if args.skip_plain else [("CPD alone", MatchOptions(patch=0.0, predict=False))]))
-    totals = {name: [] for name, _ in modes}
-    starts = {name: 0 for name, _ in modes}
-    kinds = {name: 0 for name, _ in modes}
-    recovered = {name: [] for name, _ in modes}
+    modes = ([("patches", MatchOptions(), False)]
+             + ([("every pair's roughness", MatchOptions(), True)] if args.all_roughness else [])
+             + ([("from rest", MatchOptions(predict=False), False)] if args.rest else [])
+             + ([] if args.skip_plain else [("CPD alone", MatchOptions(patch=0.0, predict=False), False)]))
+    totals = {name: [] for name, *_ in modes}
+    starts = {name: 0 for name, *_ in modes}
+    kinds = {name: 0 for name, *_ in modes}
+    recovered = {name: [] for name, *_ in modes}
+    walls = {name: 0.0 for name, *_ in modes}
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     for seed in seeds:
         seq = tube(args.frames, seed, 3000, args.noise)
         truth = tube(args.frames, seed, 3000, registered=False) if args.pairs else None
-        for name, options in modes:
-            m = run(seq, options, truth)
+        for name, options, every in modes:
+            m = run(seq, options, truth, every)
             totals[name].append(m["ari"])
             exact = sum(abs(a - b) <= 1 for a, b in zip(m["starts"], seq.starts))
             starts[name] += exact
             kinds[name] += m["kinds"] == seq.kinds
+            walls[name] += m["wall"]
             print(f"seed {seed} {name:9s}: ARI {m['ari']:.3f}, {m['clusters']} clusters, start frames "
                   f"{m['starts']} (truth {seq.starts}, {exact}/{len(seq.starts)} within one), kinds "
                   f"{'/'.join(k[:3] for k in m['kinds'])} (truth {'/'.join(k[:3] for k in seq.kinds)}), "
@@ -129,7 +142,8 @@ def main():
               + (f", stretch recovered {np.mean(recovered[name]):.2f}" if recovered[name] else ""))
     names = list(totals)
     for other in names[1:]:
-        print(f"ratio of means, patches / {other}: {np.mean(totals['patches']) / np.mean(totals[other]):.3f}")
+        print(f"ratio of means, patches / {other}: {np.mean(totals['patches']) / np.mean(totals[other]):.3f}; "
+              f"wall {walls['patches']:.1f} s / {walls[other]:.1f} s = {walls['patches'] / walls[other]:.2f}")
 
 
 if __name__ == "__main__":

@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 from meshseq import _core, synthetic
 from meshseq.io.frames import FrameSource
+from meshseq.matching import sequence as matching_sequence
 from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, flipped_area, match_pair, predicted_motion
 from meshseq.matching.patches import local_fit, nearest_points, refine_patches
-from meshseq.matching.sequence import RegistrationWarning, keeps_predicted
+from meshseq.matching.sequence import RegistrationWarning, keeps_predicted, match_sequence, spread_pairs
 from meshseq.matching.store import MatchDir
 
 
@@ -574,3 +575,31 @@ def test_a_registered_sequence_with_a_stride_labels_every_frame():
     kept = set(stride_frames(13, 2))
     assert all(c["first_frame"] in kept for c in result.clusters)
     assert len(result.document["matching"]["pairs"]) == 12  # every consecutive pair
+
+
+def test_the_smoothing_is_decided_on_a_sample_of_the_pairs(tmp_path, monkeypatch):
+    """A 16-frame noisy tube (15 pairs): ROUGHNESS_PAIRS of its pairs, spread evenly, are read
+    unsmoothed, and their median asks for the same smoothing as all 15 would; every pair is
+    then matched through it, in pair order, with every frame's vertex count, and the sampled
+    pairs keep the roughness they were read at. Clean, the other pairs are matched unsmoothed
+    as the sample was, each with its own roughness."""
+    assert spread_pairs(15, 12) == [0, 1, 3, 4, 5, 6, 8, 9, 10, 11, 13, 14] and spread_pairs(9, 12) == list(range(9))
+    noisy = synthetic.unconstrained_tube(frames=16, vertices=600, seed=0, noise=0.001)
+    store = match_sequence(FrameSource(noisy.frames), MatchOptions(workers=2), str(tmp_path / "sample"))
+    smoothing = store.doc["smoothing"]
+    assert smoothing["pairs_read"] == matching_sequence.ROUGHNESS_PAIRS < 15 and smoothing["iterations"] > 0
+    assert [p["pair"] for p in store.doc["pairs"]] == list(range(15))
+    assert store.doc["vertex_counts"] == [len(V) for V, _ in noisy.frames]
+    read = [p["pair"] for p in store.doc["pairs"] if p["roughness"] is not None]
+    assert read == spread_pairs(15, matching_sequence.ROUGHNESS_PAIRS)
+    assert all(p["smoothing"] == smoothing["iterations"] for p in store.doc["pairs"])
+    monkeypatch.setattr(matching_sequence, "ROUGHNESS_PAIRS", 100)
+    every = match_sequence(FrameSource(noisy.frames), MatchOptions(workers=2), str(tmp_path / "every"))
+    assert every.doc["smoothing"]["pairs_read"] == 15
+    assert every.doc["smoothing"]["iterations"] == smoothing["iterations"]
+    monkeypatch.undo()
+    clean = synthetic.unconstrained_tube(frames=16, vertices=600, seed=0)
+    store = match_sequence(FrameSource(clean.frames), MatchOptions(workers=2), str(tmp_path / "clean"))
+    assert store.doc["smoothing"]["iterations"] == 0 and store.doc["smoothing"]["pairs_read"] == 12
+    assert all(p["roughness"] is not None and p["smoothing"] == 0 for p in store.doc["pairs"])
+    assert [p["pair"] for p in store.doc["pairs"]] == list(range(15))

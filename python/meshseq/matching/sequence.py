@@ -4,8 +4,9 @@ match_sequence(src, options, out, progress) registers each frame onto the next. 
 independent: a pool of worker processes takes them, each worker holding only its pair's two
 frames (read from their files when the source has paths); results come back in frame order
 and go straight to the MatchDir on disk, so memory does not grow with the number of frames.
-When the surfaces turn out noisy (the median roughness of the pairs, denoise.py), every pair is
-matched a second time, its patches fitted through smoothed copies of its frames. Then every
+Whether the surfaces are noisy is read first on ROUGHNESS_PAIRS pairs spread over the sequence
+(the median of their roughness, denoise.py): noisy, every pair is matched with its patches
+fitted through smoothed copies of its frames; else the other pairs are matched as those were. Then every
 pair i >= 1 is registered once more, starting from the motion of the pair before it (as it was
 matched by the pass before), and keeps that registration unless it fits the next surface
 worse (keeps_predicted).
@@ -27,6 +28,23 @@ from ..progress import Progress
 from .denoise import smoothing_iterations
 from .pair import MatchOptions, match_pair, predicted_motion
 from .store import MatchDir
+
+# Pairs, spread evenly over the sequence, whose median roughness decides the smoothing of all
+# (every pair when there are fewer). Noise is the capture's and differs little from pair to
+# pair; what varies is the sampling of frames decimated on their own (the decimated horse's 47
+# pairs 0.007-0.029, 8 of them over ROUGH_FLOOR, median 0.0144; 12 of them spread evenly 0.0133,
+# and their median crosses the floor only if 6 of the 12 do: about 1 % at that share). The
+# sample saves a noisy sequence's unsmoothed pass over the other pairs: a third of its
+# registrations on a long one (docs/matching.md).
+ROUGHNESS_PAIRS = 12
+
+
+def spread_pairs(pairs: int, count: int) -> list[int]:
+    """`count` of the pairs 0 .. pairs-1 spread evenly, first and last included (all of them
+    when there are no more than count)."""
+    if pairs <= count:
+        return list(range(pairs))
+    return sorted({int(round(x)) for x in np.linspace(0, pairs - 1, count)})
 
 
 class RegistrationWarning(UserWarning):
@@ -160,15 +178,16 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     bar.close()
 
 
-def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool) -> None:
-    """Every pair of src matched with options, in parallel, into store."""
+def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool,
+         pairs: list[int] | None = None) -> None:
+    """The pairs of src (None: every one) matched with options, in parallel, into store."""
     def take(i, m, n_next):
         store.doc["vertex_counts"][i] = len(m.map)
         store.doc["vertex_counts"][i + 1] = n_next
         store.put(i, m)
 
-    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options) for i in range(len(src) - 1)], options, label,
-          progress, take)
+    todo = range(len(src) - 1) if pairs is None else pairs
+    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options) for i in todo], options, label, progress, take)
 
 
 def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progress: bool = False) -> frozenset:
@@ -200,30 +219,42 @@ def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progr
 def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: bool = False) -> MatchDir:
     """Match all pairs of src into the folder out; returns the MatchDir (closed).
 
-    With options.smoothing -1 the pairs are first matched without smoothing; when the median of
-    their roughness asks for smoothing (denoise.smoothing_iterations), all are matched again
-    through that many iterations, one figure for the whole sequence as its noise is the
-    capture's (a pair's own roughness also carries its sampling: on clean decimated frames up
-    to twice the median, docs/matching.md). matching.json records it under "smoothing"."""
+    With options.smoothing -1, ROUGHNESS_PAIRS pairs spread over the sequence are first matched
+    without smoothing; when the median of their roughness asks for smoothing
+    (denoise.smoothing_iterations), every pair is matched through that many iterations, one
+    figure for the whole sequence as its noise is the capture's (a pair's own roughness also
+    carries its sampling: on clean decimated frames up to twice the median, docs/matching.md);
+    else the other pairs are matched unsmoothed as well. matching.json records it under
+    "smoothing" (and each sampled pair's roughness)."""
     store = MatchDir.create(out, src.paths or [], [0] * len(src), options)
     derive = options.smoothing < 0
-    _run(src, replace(options, smoothing=0) if derive else options, store, "matching", progress)
+    pairs = len(src) - 1
+    sample = spread_pairs(pairs, ROUGHNESS_PAIRS) if derive else None
+    _run(src, replace(options, smoothing=0) if derive else options, store, "matching", progress, sample)
     final = options
+    first = {}  # the roughness of the pairs read unsmoothed, kept in matching.json
     if derive:
         rough = [p["roughness"] for p in store.doc["pairs"] if p["roughness"] is not None]
         median = float(np.median(rough)) if rough else 0.0
         final = replace(options, smoothing=smoothing_iterations(median))
         store.doc["smoothing"] = {"iterations": final.smoothing, "roughness_median": median,
-                                  "derived": "denoise.smoothing_iterations of the median roughness of the pairs"}
+                                  "pairs_read": len(sample),
+                                  "derived": "denoise.smoothing_iterations of the median roughness of "
+                                             + (f"the {pairs} pairs" if len(sample) == pairs
+                                                else f"{len(sample)} of the {pairs} pairs, spread evenly")}
         if final.smoothing > 0:
             first = {p["pair"]: p["roughness"] for p in store.doc["pairs"]}
             _run(src, final, store, "matching (smoothed)", progress)
-            for p in store.doc["pairs"]:
-                p["roughness"] = first[p["pair"]]
+        elif len(sample) < pairs:
+            taken = set(sample)
+            _run(src, final, store, "matching", progress, [i for i in range(pairs) if i not in taken])
     else:
         store.doc["smoothing"] = {"iterations": options.smoothing, "derived": "given"}
     tried = predict_pass(src, final, store, progress) if options.predict else frozenset()
     retry_failed(src, final, store, tried)
+    for p in store.doc["pairs"]:  # smoothed, a pair's patches do not read it; the sample's stands
+        if p.get("roughness") is None and p["pair"] in first:
+            p["roughness"] = first[p["pair"]]
     store.close()
     for w in store.warnings:
         warnings.warn(w, RegistrationWarning, stacklevel=2)

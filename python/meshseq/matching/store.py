@@ -73,6 +73,7 @@ class MatchDir:
         at = next((k for k, p in enumerate(pairs) if p["pair"] == i), None)
         if at is None:
             pairs.append(entry)
+            pairs.sort(key=lambda p: p["pair"])  # in pair order, whatever order they were matched in
         else:
             pairs[at] = entry
 
