@@ -161,6 +161,14 @@ def test_a_pair_saved_unwelded_is_matched_as_welded(surfaces):
     np.testing.assert_array_equal(unwelded.map, welded.map[of_a])
     np.testing.assert_array_equal(unwelded.displacement, welded.displacement[of_a])
     assert unwelded.quality == welded.quality
+    # With a start (the predicted pass), welded onto unwelded and unwelded onto welded alike: the
+    # start was dropped when only the next frame had copies.
+    start = 0.5 * welded.displacement
+    from_start = match_pair(A, FA, Bt, FB, MatchOptions(), start)
+    for a, fa, b, fb, of in ((A, FA, UB, UFB, np.arange(len(A))), (UA, UFA, Bt, FB, of_a)):
+        m = match_pair(a, fa, b, fb, MatchOptions(), start[of])
+        assert m.quality["start"] == "predicted"
+        np.testing.assert_array_equal(m.displacement, from_start.displacement[of])
 
 
 def test_cpd_with_outlier_weight_survives_outliers(surfaces):

@@ -169,7 +169,9 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     Wn, FWn, _, first_n = welded(Vn, Fn)
     if rep is None and first_n is None:
         return _match_pair(V, F, Vn, Fn, options, start)
-    m = _match_pair(W, FW, Wn, FWn, options, None if start is None or rep is None else start[first])
+    if start is not None and rep is not None:
+        start = start[first]
+    m = _match_pair(W, FW, Wn, FWn, options, start)
     if first_n is not None:
         m.map = first_n[m.map].astype(np.int32)
     if rep is not None:
