@@ -380,9 +380,9 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
 
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
-    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.901 and
-    0.930 measured, 0.937 and 0.931 without the start from the motion before; seeds 0-11 of
-    docs/matching.md average 0.9233, lowest 0.890), every start frame within one, the part that
+    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.893 and
+    0.930 measured on 2026-12-20, 0.901 and 0.930 on the machine before; seeds 0-11 of
+    docs/matching.md average 0.9214, lowest 0.876), every start frame within one, the part that
     never moves static, no rigid part stretched. The
     stretched part's kind is not asserted: on a registered sequence it comes out stretched only
     when the steps cut it into slices that a stretch merge joins (9 of those 12 seeds, both
@@ -409,14 +409,16 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
 
 
 def test_noisy_unconstrained_sequence_keeps_its_kinds_and_start_frames():
-    """The same tubes with noise of 0.1 % of the diagonal: the pairs are rough, so they are
-    matched through smoothed frames (denoise.py), and every start frame is right within one,
-    the still part static and no rigid part stretched, as on all eight seeds of
-    docs/matching.md (the stretched part comes out rigid on two of them, as on clean tubes it
-    can). Without the smoothing the still part came out rigid on all eight, its start frame
-    late on five, and this seed's ARI was 0.809. The issue's ARI >= 0.90 is met under noise on
-    average (0.906 over those eight seeds, 0.905 over sixteen) but not on every seed (lowest
-    0.858; 0.874 here): asserted is what holds on every seed of the eight."""
+    """The same tubes with noise of 0.1 % of the diagonal: the pairs are rough, so they are matched
+    through smoothed frames (denoise.py), and every start frame is right within one, the still
+    part static and no rigid part stretched. On the eight seeds of docs/matching.md (measured
+    2026-12-20) the still part is static and no rigid part stretched on all, every start frame
+    is within one on seven (on seed 3 the rotating part is dated 4 for 2), and the stretched
+    part comes out rigid on five, as on clean tubes it can be. Without the smoothing the still
+    part came out rigid on all eight, its start frame late on five, and this seed's ARI was
+    0.809. The issue's ARI >= 0.90 under noise is not met on average on the machine of
+    2026-12-20 (0.882 over those eight seeds, 0.8865 over 24; 0.906 and 0.897 on the machine
+    before) nor on every seed (0.865 here): asserted is what holds on this seed."""
     seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=0, noise=0.001)
     result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
     assert result.document["matching"]["smoothing"]["iterations"] > 0
