@@ -380,13 +380,13 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
 
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
-    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.893 and
-    0.930 measured on 2026-12-20, 0.901 and 0.930 on the machine before; seeds 0-11 of
-    docs/matching.md average 0.9214, lowest 0.876), every start frame within one, the part that
-    never moves static, no rigid part stretched. The
-    stretched part's kind is not asserted: on a registered sequence it comes out stretched only
-    when the steps cut it into slices that a stretch merge joins (9 of those 12 seeds, both
-    here), else it stays one rigid cluster (docs/matching.md, "Kinds")."""
+    own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.934 and
+    0.930 measured on 2026-12-20; the seeds 0-23 of docs/method.md average 0.9332, lowest
+    0.918), every start frame within one, the part that
+    never moves static, no rigid part stretched, and the stretched part stretched: on seed 0 it
+    stayed one rigid cluster (ARI 0.893) until the kinds were read on positions averaged within
+    the clusters (docs/method.md, "Registered: the stretch read through the tracking's own
+    error"; 0.934 now)."""
     scores = []
     for seed in (0, 1):
         seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
@@ -401,6 +401,8 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
                 assert c["kind"] == "static", (seed, part, c)
             if seq.kinds[part] == "rigid":
                 assert c["kind"] == "rigid", (seed, part, c)
+            if seq.kinds[part] == "stretched":
+                assert c["kind"] == "stretched", (seed, part, c)
         # No confetti: a cluster the per-step relaxation shrank below min_cluster is merged
         # (seed 0 kept one of 24 vertices, under the 102 of min_cluster, before).
         _, sizes = np.unique(result.labels[0], return_counts=True)

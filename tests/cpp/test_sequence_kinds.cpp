@@ -5,8 +5,10 @@
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <random>
 
 #include "meshes.h"
+#include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 
 using namespace meshseq;
@@ -72,4 +74,50 @@ TEST_CASE("A cluster that moves by t_static or more at one frame stays rigid", "
   CHECK(kinds_of_jitter(0.02, 0.02, 6).empty());
   CHECK(kinds_of_jitter(0.01, 0.0, 6).empty());  // t_static 0: the static rule is off
   CHECK(kinds_of_jitter(0.01, 0.02, 0).empty()); // no frame: nothing is known
+}
+
+namespace {
+// A strip 40 x 6 in two rigid clusters: the far one (x > 20) stretches along x about x = 20 by
+// 2 % a frame, the near one turns about z. Every position carries an error of its own (Gaussian,
+// sigma per coordinate, fixed seed), as the tracking's nearest-vertex snapping gives a
+// registered sequence's vertices. adjacency: fit on positions averaged within the clusters.
+std::vector<KindChange> kinds_of_jittered_stretch(double sigma, bool adjacency) {
+  const TriangleMesh m = test::grid(40, 6);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 20 ? 0 : 1;
+  const Adjacency adj(m.V.size(), m.F);
+  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, 0.0,
+                  adjacency ? &adj : nullptr);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> error(0.0, sigma);
+  for (int f = 1; f <= 6; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() > 20) x.x() = 20 + (1 + 0.02 * f) * (x.x() - 20);
+      else x = R * x;
+      x += Eigen::Vector3d(error(rng), error(rng), error(rng));
+    }
+    k.add_frame(X);
+  }
+  return k.changes();
+}
+}  // namespace
+
+TEST_CASE("Averaged within its cluster, a stretch shows through each vertex's own error", "[kinds]") {
+  // As the vertices are, the error both fits share pulls the ratio over a quarter.
+  const auto raw = kinds_of_jittered_stretch(0.3, false);
+  CHECK(raw.empty());
+  // Averaged over two rings, the stretch is found; the turning cluster stays rigid.
+  const auto averaged = kinds_of_jittered_stretch(0.3, true);
+  REQUIRE(averaged.size() == 1);
+  CHECK(averaged[0].cluster == 1);
+  CHECK(averaged[0].to == ClusterKind::stretched);
+  CHECK(averaged[0].ratio < 0.25);
+  // Without the error, averaging changes nothing: the exact stretch is found either way.
+  for (bool a : {false, true}) {
+    const auto exact = kinds_of_jittered_stretch(0.0, a);
+    REQUIRE(exact.size() == 1);
+    CHECK(exact[0].ratio == Approx(0.0).margin(1e-9));
+  }
 }

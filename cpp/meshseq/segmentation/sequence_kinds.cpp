@@ -7,9 +7,11 @@
 namespace meshseq {
 
 SequenceKinds::SequenceKinds(std::vector<int> labels, const std::map<int, ClusterKind>& kind_of,
-                             const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static)
+                             const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static,
+                             const Adjacency* adj)
     : labels_(std::move(labels)), frame0_(X0), t_transf_(t_transf), t_static_(t_static) {
   if (labels_.size() != X0.size()) throw std::invalid_argument("SequenceKinds: one label per frame-0 vertex");
+  if (adj && adj->size() != labels_.size()) throw std::invalid_argument("SequenceKinds: one adjacency row per vertex");
   for (std::size_t v = 0; v < labels_.size(); ++v) {
     const auto k = kind_of.find(labels_[v]);
     if (k != kind_of.end() && k->second != ClusterKind::rigid) continue;
@@ -17,18 +19,57 @@ SequenceKinds::SequenceKinds(std::vector<int> labels, const std::map<int, Cluste
     t.n += 1.0;
     t.at_rest.add(frame0_.points[v], Eigen::Vector3d::Zero());
   }
+  if (!adj) return;
+  // Each vertex's rings within its cluster, breadth first.
+  around_.resize(labels_.size());
+  std::vector<int> seen(labels_.size(), -1);
+  for (std::size_t v = 0; v < labels_.size(); ++v) {
+    if (!tally_.count(labels_[v])) continue;
+    std::vector<int>& ring = around_[v];
+    ring.push_back(static_cast<int>(v));
+    seen[v] = static_cast<int>(v);
+    for (std::size_t from = 0, r = 0; r < static_cast<std::size_t>(kSmoothRings); ++r) {
+      const std::size_t to = ring.size();
+      for (std::size_t i = from; i < to; ++i)
+        for (int u : adj->neighbours(ring[i]))
+          if (seen[u] != static_cast<int>(v) && labels_[u] == labels_[v]) {
+            seen[u] = static_cast<int>(v);
+            ring.push_back(u);
+          }
+      from = to;
+    }
+  }
+  frame0_averaged_.assign(labels_.size(), Eigen::Vector3d::Zero());
+  for (std::size_t v = 0; v < labels_.size(); ++v)
+    if (!around_[v].empty()) frame0_averaged_[v] = averaged(frame0_.points, v);
+}
+
+Eigen::Vector3d SequenceKinds::averaged(const std::vector<Eigen::Vector3d>& X, std::size_t v) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int u : around_[v]) sum += X[u];
+  return sum / static_cast<double>(around_[v].size());
 }
 
 void SequenceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
   if (Xf.size() != labels_.size()) throw std::invalid_argument("SequenceKinds: one position per frame-0 vertex");
-  std::map<int, FitSums> sums;
-  for (std::size_t v = 0; v < labels_.size(); ++v)
-    if (tally_.count(labels_[v])) sums[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
+  std::map<int, FitSums> sums, smooth;
+  std::vector<Eigen::Vector3d> centred;
+  if (!around_.empty()) {
+    centred.resize(Xf.size());
+    for (std::size_t v = 0; v < Xf.size(); ++v) centred[v] = frame0_(Xf[v]);
+  }
+  for (std::size_t v = 0; v < labels_.size(); ++v) {
+    if (!tally_.count(labels_[v])) continue;
+    sums[labels_[v]].add(frame0_.points[v], frame0_(Xf[v]));
+    if (!around_.empty()) smooth[labels_[v]].add(frame0_averaged_[v], averaged(centred, v));
+  }
   for (auto& [id, t] : tally_) {
     const FitSums& S = sums[id];
     if (S.n < 1.0) continue;
     const Motion m = fit_rigid(S);
-    const double r = m.sse(S), s = fit_stretch(S).sse(S);
+    // The stretch test: on the averaged positions when there are (a registered sequence).
+    const FitSums& T = around_.empty() ? S : smooth[id];
+    const double r = fit_rigid(T).sse(T), s = fit_stretch(T).sse(T);
     t.rigid += r;
     t.stretch += s;
     t.rigid_off = t.rigid_off || std::sqrt(r / S.n) > t_transf_;

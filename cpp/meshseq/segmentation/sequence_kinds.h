@@ -23,9 +23,22 @@
 // cluster still holds a few vertices of its neighbour, which the stretch cannot follow late in
 // the sequence (measured on noisy tubes). Static and stretched clusters are left as they are.
 //
+// On a registered sequence the tracked positions carry each vertex's own error: the tracking
+// snaps a frame-0 vertex to the nearest vertex of every frame (paper eq. 1), about half an edge
+// at each, independently from vertex to vertex. Both models' residuals share it, so it pulls
+// their ratio towards 1 (the generated tubes' stretched part: 0.43-0.56 clean, 0.69-0.81 at
+// noise 0.1 %, where its rigid parts read 0.90-0.98). With `adj`, the two models are fitted on
+// positions averaged over each vertex's kSmoothRings rings within its cluster, in frame 0 and
+// frame f alike: a linear motion (rigid, uniaxial stretch) maps the averages exactly as it maps
+// the vertices, while the independent errors fall by the neighbourhood's size (about 19
+// vertices, against min_cluster's 3 % of the mesh). Measured on the tubes' final clusters:
+// stretched 0.08-0.17 clean and 0.25-0.42 noisy, rigid and still 0.58 and more
+// (docs/method.md). The static test keeps the positions as they are.
+//
 // Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
 //               X0 (frame-0 positions), t_transf and t_static (input units; t_static 0: no
-//               cluster is found static).
+//               cluster is found static), adj (frame 0's adjacency: the stretch test on
+//               positions averaged within clusters, for a registered sequence; null: as they are).
 // add_frame(Xf)  the positions at frame f (f = 1 .. N-1, any order) of the frame-0 vertices.
 // changes()     the rigid clusters found static, with their ratio (largest RMS displacement of
 //               the rigid fit from frame 0, over t_static; < 1), and those found stretched, with
@@ -36,6 +49,7 @@
 #include <vector>
 
 #include "meshseq/fit/centred_points.h"
+#include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
 
 namespace meshseq {
@@ -49,8 +63,12 @@ struct KindChange {
 
 class SequenceKinds {
  public:
+  // Rings of the neighbourhood the stretch test averages positions over (see above).
+  static constexpr int kSmoothRings = 2;
+
   SequenceKinds(std::vector<int> labels, const std::map<int, ClusterKind>& kind_of,
-                const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static = 0.0);
+                const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static = 0.0,
+                const Adjacency* adj = nullptr);
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   std::vector<KindChange> changes() const;
 
@@ -62,8 +80,13 @@ class SequenceKinds {
     double moved = 0.0;                 // largest RMS displacement of the rigid fit from frame 0
     FitSums at_rest;                    // x: frame-0 positions (centred), y: 0
   };
+  // The mean over the neighbourhood of every vertex of the rigid clusters (itself first).
+  Eigen::Vector3d averaged(const std::vector<Eigen::Vector3d>& X, std::size_t v) const;
+
   std::vector<int> labels_;
   CentredPoints frame0_;
+  std::vector<std::vector<int>> around_;       // per vertex, its neighbourhood (empty: no averaging)
+  std::vector<Eigen::Vector3d> frame0_averaged_;  // centred frame-0 positions, averaged
   double t_transf_;
   double t_static_;
   int frames_ = 0;

@@ -161,6 +161,20 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       relax();
     }
   }
+  // A registered sequence's rigid clusters once more, for a stretch read on positions averaged
+  // within each cluster (SequenceKinds): the tracking's own error no longer hides it. After the
+  // stretch merges, so that the slices of a slow stretch are joined first, as the merges' limits
+  // expect of rigid slices; no cluster is found static here (that was decided above).
+  if (registered) {
+    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, 0.0, &seg.adjacency());
+    positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
+    tick("kinds");
+    const auto changes = k.changes();
+    if (!changes.empty()) {
+      seg.apply_kinds(changes);
+      relax();
+    }
+  }
 
   std::vector<Split> splits;
   const auto labels0 = seg.labels();
