@@ -6,10 +6,10 @@ frames (read from their files when the source has paths); results come back in f
 and go straight to the MatchDir on disk, so memory does not grow with the number of frames.
 Whether the surfaces are noisy is read first on ROUGHNESS_PAIRS pairs spread over the sequence
 (the median of their roughness, denoise.py): noisy, every pair is matched with its patches
-fitted through smoothed copies of its frames; else the other pairs are matched as those were. Then every
-pair i >= 1 is registered once more, starting from the motion of the pair before it (as it was
-matched by the pass before), and keeps that registration unless it fits the next surface
-worse (keeps_predicted).
+fitted through smoothed copies of its frames; else the other pairs are matched as those were.
+Then every pair i >= 1 is registered once more, starting from the motion of the pair before it
+(as it was matched by the pass before), and keeps that registration unless it fits the next
+surface worse (keeps_predicted).
 """
 
 from __future__ import annotations
