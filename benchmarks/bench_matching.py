@@ -81,12 +81,10 @@ options = MatchOptions(predict=sys.argv[5] == "1")
 files = sorted(glob.glob(pattern))
 t = time.perf_counter()
 if decimate:
-    rng = np.random.default_rng(decimate)
+    sys.path.insert(0, sys.argv[6])
+    from common import decimated_frames
     full = [_core.read_mesh(f) for f in files]
-    frames, origs = [], []
-    for V, F in full:
-        Vd, Fd, o = _core.decimate(V, F, int(rng.integers(2600, 4701)), int(rng.integers(2**31)))
-        frames.append((Vd, Fd)); origs.append(o)
+    frames, origs = decimated_frames(full, decimate)
     t = time.perf_counter()
     result = meshseq.segment(frames, match_options=options)
 else:
@@ -154,7 +152,7 @@ def main():
     aris = []
     for seed in range(7, 7 + args.decimations):
         s = run(SEQUENCE, "horse", os.path.join(horse, "*.obj"), os.path.join(out, f"horse-decimated-{seed}"), seed,
-                int(not args.no_predict))
+                int(not args.no_predict), os.path.dirname(os.path.abspath(__file__)))
         aris.append((s["ari_frame0"], s["ari_mean"]))
         print(f"horse gallop, every frame decimated to {s['vertices'][0]}-{s['vertices'][1]} vertices (seed {seed}): "
               f"matched and segmented in {s['time']:.1f} s wall ({s['time'] / (s['frames'] - 1):.2f} s a pair), peak "

@@ -19,6 +19,19 @@ def data_dir(name: str) -> str | None:
     return d if os.path.isdir(d) else None
 
 
+def decimated_frames(full: list, seed: int) -> tuple[list, list]:
+    """Every frame of `full` ((V, F) pairs) decimated on its own to 2600-4700 vertices (the
+    paper's Fig. 8), at random from `seed`: (frames, origs), origs[k] the original vertex of
+    every vertex of frame k (CGAL edge collapse keeps original vertices)."""
+    rng = np.random.default_rng(seed)
+    frames, origs = [], []
+    for V, F in full:
+        Vd, Fd, o = _core.decimate(V, F, int(rng.integers(2600, 4701)), int(rng.integers(2**31)))
+        frames.append((Vd, Fd))
+        origs.append(o)
+    return frames, origs
+
+
 def peak_rss_mb() -> float:
     """Peak resident memory of this process so far (MB)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
