@@ -29,6 +29,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/io/npy.cpp
   cpp/meshseq/fit/horn.cpp
   cpp/meshseq/fit/stretch_fit.cpp
+  cpp/meshseq/fit/surface_fit.cpp
   cpp/meshseq/fit/residuals.cpp
   cpp/meshseq/segmentation/adjacency.cpp
   cpp/meshseq/segmentation/region_growing.cpp
@@ -36,6 +37,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
+  cpp/meshseq/segmentation/surface_kinds.cpp
   cpp/meshseq/segmentation/sequence_static.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
   cpp/meshseq/segmentation/sequence_dates.cpp

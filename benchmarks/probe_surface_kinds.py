@@ -1,5 +1,6 @@
-"""Probe, not part of the pipeline: would a kind test read on the frames' surfaces tell a
-registered sequence's stretched part from its rigid ones, where the tracked positions cannot?
+"""Probe of the kind test on the frames' surfaces (SurfaceKinds), read without its sampling: does
+it tell a registered sequence's stretched part from its rigid ones, where the tracked positions
+cannot?
 
 The registered kind tests (SequenceKinds, docs/method.md) fit a rigid motion and a uniaxial
 stretch from frame 0 to the *tracked* positions of frame f, which carry the tracking's error and
@@ -9,14 +10,15 @@ own surface: Levenberg-Marquardt on point-to-plane distances (closest points fro
 tree, SurfaceQueries), started from the fit to the tracked positions, so the tracking only
 gives the start. Printed per cluster: its kind as segmented, its size, the ratio of the two
 models' squared distances to the surface summed over the frames (stretch over rigid: the
-existing tests ask at most a quarter), the stretch s at the frame where it is furthest from 1,
+kind tests ask at most a quarter), the stretch s at the frame where it is furthest from 1,
 the rigid fit's largest RMS distance over t_transf, and the time of all the fits.
 
     python benchmarks/probe_surface_kinds.py [--seeds 0,1] [--noise 0,0.001] [--real]
 
 --real adds the horse gallop decimated at random (decimation 7, as bench_matching), the camel
 and the gears from ../shared/data when present. Needs no ../shared data otherwise. The fits
-use numerical Jacobians: a probe of what the statistic separates, not of what it would cost.
+use numerical Jacobians, every vertex and every frame: a probe of what the statistic separates,
+not of what it costs (SurfaceKinds fits at most 100 vertices and 12 frames, in C++).
 """
 
 from __future__ import annotations

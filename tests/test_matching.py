@@ -378,6 +378,17 @@ def test_unconstrained_sequence_with_known_matching(tmp_path):
         assert abs(result.cluster(int(ids[n.argmax()]))["first_frame"] - start) <= 1, part
 
 
+def _scored(seq, result) -> tuple[float, list[dict]]:
+    """A generated unconstrained sequence's ARI per frame against its truth, averaged over the
+    frames, and per part the cluster (its dict) holding most of the part's vertices at frame 0."""
+    ari = float(np.mean([meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(len(seq.frames))]))
+    found = []
+    for part in range(len(seq.starts)):
+        ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
+        found.append(result.cluster(int(ids[n.argmax()])))
+    return ari, found
+
+
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
     own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.934 and
@@ -391,11 +402,9 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
     for seed in (0, 1):
         seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed)
         result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
-        scores.append(np.mean([meshseq.adjusted_rand_index(result.labels[k], seq.parts[k])
-                               for k in range(len(seq.frames))]))
-        for part, start in enumerate(seq.starts):
-            ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
-            c = result.cluster(int(ids[n.argmax()]))
+        ari, found = _scored(seq, result)
+        scores.append(ari)
+        for part, (start, c) in enumerate(zip(seq.starts, found)):
             assert abs(c["first_frame"] - start) <= 1, (seed, part, c)
             if seq.kinds[part] == "static":
                 assert c["kind"] == "static", (seed, part, c)
@@ -410,28 +419,26 @@ def test_unconstrained_sequence_with_cpd_against_the_truth():
     assert np.mean(scores) >= 0.90, scores
 
 
-def test_noisy_unconstrained_sequence_keeps_its_kinds_and_start_frames():
-    """The same tubes with noise of 0.1 % of the diagonal: the pairs are rough, so they are matched
-    through smoothed frames (denoise.py), and every start frame is right within one, the still
-    part static and no rigid part stretched. On the eight seeds of docs/matching.md (measured
-    2026-12-20) the still part is static and no rigid part stretched on all, every start frame
-    is within one on seven (on seed 3 the rotating part is dated 4 for 2), and the stretched
-    part comes out rigid on five, as on clean tubes it can be. Without the smoothing the still
-    part came out rigid on all eight, its start frame late on five, and this seed's ARI was
-    0.809. The issue's ARI >= 0.90 under noise is not met on average on the machine of
-    2026-12-20 (0.882 over those eight seeds, 0.8865 over 24; 0.906 and 0.897 on the machine
-    before) nor on every seed (0.865 here): asserted is what holds on this seed."""
-    seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=0, noise=0.001)
-    result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
-    assert result.document["matching"]["smoothing"]["iterations"] > 0
-    ari = np.mean([meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(len(seq.frames))])
-    for part, start in enumerate(seq.starts):
-        ids, n = np.unique(result.labels[0][seq.parts[0] == part], return_counts=True)
-        c = result.cluster(int(ids[n.argmax()]))
-        assert abs(c["first_frame"] - start) <= 1, (part, c)
-        if seq.kinds[part] in ("static", "rigid"):
-            assert c["kind"] == seq.kinds[part], (part, c)
-    assert ari >= 0.85, ari
+def test_noisy_unconstrained_sequences_meet_the_issue_with_their_kinds_and_start_frames():
+    """The same tubes with noise of 0.1 % of the diagonal (the first two seeds): the pairs are
+    rough, so they are matched through smoothed frames (denoise.py); ARI >= 0.90 per frame on
+    average, as the issue asks, every start frame within one, and every part of its kind. The
+    stretched part came out rigid on both (ARI 0.865 and 0.864) until its kind was also read on
+    the frames' own surfaces, which the matching's flattening of the stretch does not reach
+    (SurfaceKinds, docs/method.md, "Kinds over the whole sequence": 0.904 and 0.909 now).
+    Without the smoothing the still part came out rigid, its start frame late, and seed 0's ARI
+    was 0.809."""
+    scores = []
+    for seed in (0, 1):
+        seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=0.001)
+        result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
+        assert result.document["matching"]["smoothing"]["iterations"] > 0
+        ari, found = _scored(seq, result)
+        scores.append(ari)
+        for part, (start, c) in enumerate(zip(seq.starts, found)):
+            assert abs(c["first_frame"] - start) <= 1, (seed, part, c)
+            assert c["kind"] == seq.kinds[part], (seed, part, c)
+    assert np.mean(scores) >= 0.90, scores
 
 
 def test_a_tube_carried_along_as_a_whole_keeps_its_still_part_apart():

@@ -451,7 +451,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def(
       "finish_over_sequence",
       [](Segmenter& seg, const F64& X0, const py::function& positions, const py::function& steps,
-         const py::object& progress, bool registered, double point_noise) {
+         const py::object& progress, bool registered, double point_noise, const py::object& surfaces) {
         const PositionsPass pos = [&](const PointsUse& use) {
           for (const auto& X : positions()) use(to_points(X.cast<F64>(), "X"));
         };
@@ -463,17 +463,27 @@ PYBIND11_MODULE(_core, mod) {
         };
         PassProgress pr;
         if (!progress.is_none()) pr = [&](const std::string& stage, int pass) { progress(stage, pass); };
-        return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr, registered, point_noise).size();
+        SurfacesPass su;
+        if (!surfaces.is_none())
+          su = [&](const SurfaceUse& use) {
+            for (const auto& XVF : surfaces()) {
+              const auto t = XVF.cast<py::tuple>();
+              use(to_points(t[0].cast<F64>(), "X"), to_mesh(t[1].cast<F64>(), t[2].cast<I32>()));
+            }
+          };
+        return finish_over_sequence(seg, to_points(X0, "X0"), pos, st, pr, registered, point_noise, su).size();
       },
       py::arg("segmenter"), py::arg("X0"), py::arg("positions"), py::arg("steps"), py::arg("progress") = py::none(),
-      py::arg("registered") = false, py::arg("point_noise") = 0.0,
+      py::arg("registered") = false, py::arg("point_noise") = 0.0, py::arg("surfaces") = py::none(),
       "After the last step: kinds over the sequence, boundary relaxation, whole-sequence merges and\n"
       "splits of parts, then motions refitted (meshseq/segmentation/whole_sequence.h).\n"
       "positions() iterates the (n,3) positions of the frame-0 vertices at frames 1..N-1; steps()\n"
       "the (X, D) of every step, as\n"
       "add_step took them; progress(stage, pass) is called after each pass; registered: the steps\n"
       "come from a matching (the relaxation then works on the steps); point_noise: sigma of the\n"
-      "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown). Returns the splits made.");
+      "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown); surfaces() (registered only, may be\n"
+      "None) iterates (X, V, F) for frames 1..N-1: the positions as positions() gives them and the\n"
+      "frame's own mesh, for the kind test on the surfaces. Returns the splits made.");
 
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),

@@ -287,17 +287,17 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
     // The whole-sequence stage: positions of the frame-0 vertices at the kept frames 1 .. at
     // each pass (through the tracking when matched; from the cache's binary copies, not parsed
     // again), and the steps for the refit.
+    // The positions at kept frame k of the frame-0 vertices tracked into its mesh m.
+    auto tracked = [&](std::size_t k, const TriangleMesh& m) {
+      const std::vector<int>& t = run.tracks[keep[k]];
+      std::vector<Eigen::Vector3d> X(t.size());
+      for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
+      return X;
+    };
     const PositionsPass positions = [&](const PointsUse& use) {
       for (std::size_t k = 1; k < keep.size(); ++k) {
         const TriangleMesh m = mesh_at(k);
-        if (!matched) {
-          use(m.V);
-          continue;
-        }
-        const std::vector<int>& t = run.tracks[keep[k]];
-        std::vector<Eigen::Vector3d> X(t.size());
-        for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
-        use(X);
+        use(matched ? tracked(k, m) : m.V);
       }
     };
     const StepsPass steps_pass = [&](const StepUse& use) {
@@ -305,9 +305,19 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
                     const std::vector<Eigen::Vector3d>& D) { use(X, D); },
                 nullptr);
     };
+    // With a matching, the tracked positions and each kept frame's own mesh, for the kind test
+    // on the surfaces.
+    SurfacesPass surfaces;
+    if (matched)
+      surfaces = [&](const SurfaceUse& use) {
+        for (std::size_t k = 1; k < keep.size(); ++k) {
+          const TriangleMesh m = mesh_at(k);
+          use(tracked(k, m), m);
+        }
+      };
     finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {
       if (!po.quiet) std::fprintf(stderr, "\rwhole sequence: %s, pass %d", stage.c_str(), pass);
-    }, matched, run.thresholds.sigma);
+    }, matched, run.thresholds.sigma, surfaces);
     if (!po.quiet) std::fprintf(stderr, "\n");
   }
   return run;

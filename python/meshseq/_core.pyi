@@ -56,7 +56,8 @@ class Params:
 def finish_over_sequence(segmenter: "Segmenter", X0: F64, positions: Callable[[], Iterable[F64]],
                          steps: Callable[[], Iterable[tuple[F64, F64]]],
                          progress: Optional[Callable[[str, int], None]] = None, registered: bool = False,
-                         point_noise: float = 0.0) -> int: ...
+                         point_noise: float = 0.0,
+                         surfaces: Optional[Callable[[], Iterable[tuple[F64, F64, I32]]]] = None) -> int: ...
 
 class ThresholdEstimator:
     def __init__(self, vertices: F64, triangles: I32, registered: bool = False) -> None: ...

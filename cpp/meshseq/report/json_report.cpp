@@ -159,7 +159,7 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
   });
   list(o, "kinds_over_sequence", seg.kind_changes(), [&](const KindChange& k) {
     o << "{\"cluster\": " << k.cluster << ", \"kind\": " << json_string(to_string(k.to))
-      << ", \"ratio\": " << num(k.ratio) << "}";
+      << ", \"ratio\": " << num(k.ratio) << ", \"read\": " << json_string(k.read) << "}";
   });
   list(o, "merges", seg.merges(), [&](const Merge& m) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"ratio\": " << num(m.ratio) << "}";

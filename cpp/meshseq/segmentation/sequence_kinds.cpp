@@ -87,7 +87,8 @@ std::vector<KindChange> SequenceKinds::changes() const {
     if (frames_ > 0 && t.at_rest.n > 0.0 && t.moved < t_static_)
       out.push_back(KindChange{id, ClusterKind::static_, t.moved / t_static_});
     else if (t.rigid_off && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid)
-      out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid});
+      out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid,
+                               around_.empty() ? "positions" : "averaged positions"});
   }
   return out;
 }

@@ -59,6 +59,9 @@ struct KindChange {
   ClusterKind to;  // the kind over the sequence
   double ratio;    // static: largest RMS displacement of the fit over t_static (< 1);
                    // stretched: stretch over rigid squared residual, over the frames (<= 1/4)
+  // What the test read: "positions" (SequenceKinds), "averaged positions" (SequenceKinds with
+  // the adjacency), "surfaces" (SurfaceKinds), "stretch merge" (SequenceStretchMerge's gain).
+  const char* read = "positions";
 };
 
 class SequenceKinds {

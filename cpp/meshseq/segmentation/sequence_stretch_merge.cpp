@@ -106,7 +106,7 @@ std::vector<Merge> SequenceStretchMerge::merge() {
     done.push_back(Merge{gone, keep, best_fit});
   }
   kinds_.clear();
-  for (const auto& [id, gain] : made_) kinds_.push_back(KindChange{id, ClusterKind::stretched, gain});
+  for (const auto& [id, gain] : made_) kinds_.push_back(KindChange{id, ClusterKind::stretched, gain, "stretch merge"});
   return done;
 }
 

@@ -7,6 +7,7 @@
 #include "meshseq/fit/horn.h"
 #include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
+#include "meshseq/segmentation/surface_kinds.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
 #include "meshseq/segmentation/sequence_static.h"
@@ -76,7 +77,8 @@ bool piece_goes_on(const std::vector<int>& labels, const Split& s, const StepsPa
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
-                                       const PassProgress& progress, bool registered, double point_noise) {
+                                       const PassProgress& progress, bool registered, double point_noise,
+                                       const SurfacesPass& surfaces) {
   const Params& p = seg.params();
   int passes = 0;
   auto tick = [&](const char* stage) {
@@ -169,6 +171,18 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, 0.0, &seg.adjacency());
     positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
     tick("kinds");
+    const auto changes = k.changes();
+    if (!changes.empty()) {
+      seg.apply_kinds(changes);
+      relax();
+    }
+  }
+  // And on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
+  // the tracking's error.
+  if (registered && surfaces) {
+    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
+    surfaces([&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+    tick("kinds on the surfaces");
     const auto changes = k.changes();
     if (!changes.empty()) {
       seg.apply_kinds(changes);

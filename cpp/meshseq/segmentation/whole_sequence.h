@@ -8,6 +8,9 @@
 // 0b. SequenceKinds (one pass over the positions): rigid clusters whose motion since frame 0
 //    never moves them by T_static become static, those a uniaxial stretch explains become
 //    stretched (Segmenter::apply_kinds).
+//    A registered sequence's rigid clusters get the stretch test twice more after the stretch
+//    merges (2b): on positions averaged within each cluster (SequenceKinds with the adjacency),
+//    then, when `surfaces` is given, on the frames' own surfaces (SurfaceKinds).
 // 1. SequenceRelaxation, p.relax_rounds rounds (one pass over the frames each): boundaries
 //    move to where the motions from frame 0 to every frame put them; for a registered
 //    sequence (registered = true), where the motions of every step put them (its tracked
@@ -33,6 +36,9 @@
 // steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
 // progress    progress(stage, pass): called after each pass (may be empty).
 // registered  the steps come from a matching (see 1.).
+// surfaces   surfaces(use) calls use(Xf, mesh) for f = 1 .. N-1 in order: the positions of
+//             the frame-0 vertices (as positions gives them) and frame f's own mesh; for a
+//             registered sequence's kind test on the surfaces (may be empty: not run).
 // point_noise sigma per coordinate of the positions' noise (Thresholds::sigma; 0: unknown): for
 //             a dynamic mesh, the split search then also makes a split that leaves its sides
 //             rigid up to that noise (PartSplit, noise_per_pair = 6 sigma^2: the noise of frame
@@ -53,10 +59,12 @@ using StepUse = std::function<void(const std::vector<Eigen::Vector3d>&, const st
 using PositionsPass = std::function<void(const PointsUse&)>;
 using StepsPass = std::function<void(const StepUse&)>;
 using PassProgress = std::function<void(const std::string&, int)>;
+using SurfaceUse = std::function<void(const std::vector<Eigen::Vector3d>&, const TriangleMesh&)>;
+using SurfacesPass = std::function<void(const SurfaceUse&)>;
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,
                                        const PassProgress& progress = {}, bool registered = false,
-                                       double point_noise = 0.0);
+                                       double point_noise = 0.0, const SurfacesPass& surfaces = {});
 
 }  // namespace meshseq

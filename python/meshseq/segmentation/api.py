@@ -136,11 +136,21 @@ def _positions(src: FrameSource, store, n0: int, kept=None):
         for k in sorted(wanted):
             yield src.mesh(k)[0]
         return
+    for X, _, _ in _surfaces(src, store, n0, kept):
+        yield X
+
+
+def _surfaces(src: FrameSource, store, n0: int, kept=None):
+    """(X, V, F) at the frames of `kept` from the second on (None: frames 1 .. N-1) of a
+    registered sequence: the tracked positions of the frame-0 vertices, as _positions gives them,
+    and the frame's own mesh (the kind test on the surfaces)."""
     from ..tracking import tracks
 
+    wanted = set(_frames(src, kept)[1:])
     for k, track in enumerate(tracks(store, n0)):
         if k in wanted:
-            yield src.mesh(k)[0][track]
+            V, F = src.mesh(k)
+            yield V[track], V, F
 
 
 def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress: bool = False,
@@ -161,7 +171,8 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
 
     made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0), kept),
                                       lambda: _steps(src, store, "", False, kept), tick, registered=store is not None,
-                                      point_noise=point_noise)
+                                      point_noise=point_noise,
+                                      surfaces=None if store is None else lambda: _surfaces(src, store, len(V0), kept))
     bar.close()
     return made
 

@@ -1,0 +1,87 @@
+#include "meshseq/segmentation/surface_kinds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "meshseq/fit/centred_points.h"
+#include "meshseq/fit/fit_sums.h"
+#include "meshseq/fit/horn.h"
+#include "meshseq/fit/stretch_fit.h"
+#include "meshseq/fit/surface_fit.h"
+#include "meshseq/matching/projection.h"
+
+namespace meshseq {
+
+SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
+                           const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames)
+    : X0_(X0), t_transf_(t_transf), fitted_(static_cast<std::size_t>(std::max(frames, 0)), false) {
+  // kMaxFrames calls spread evenly, the last one always among them.
+  const int m = std::min(frames, kMaxFrames);
+  for (int i = 1; i <= m; ++i)
+    fitted_[static_cast<std::size_t>(std::lround(static_cast<double>(i) * frames / m)) - 1] = true;
+  if (labels.size() != X0.size()) throw std::invalid_argument("SurfaceKinds: one label per frame-0 vertex");
+  std::map<int, std::vector<int>> members;
+  for (std::size_t v = 0; v < labels.size(); ++v) {
+    const auto k = kind_of.find(labels[v]);
+    if (k != kind_of.end() && k->second == ClusterKind::rigid) members[labels[v]].push_back(static_cast<int>(v));
+  }
+  // Every k-th member in vertex order: the meshes' vertex orders run along their surfaces, so
+  // the sample spreads over the cluster.
+  for (const auto& [id, m] : members) {
+    Tally& t = tally_[id];
+    const std::size_t step = (m.size() + kMaxPoints - 1) / kMaxPoints;
+    for (std::size_t i = 0; i < m.size(); i += step) t.sample.push_back(m[i]);
+  }
+}
+
+void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
+  if (Xf.size() != X0_.size()) throw std::invalid_argument("SurfaceKinds: one position per frame-0 vertex");
+  const bool fit = calls_ < fitted_.size() && fitted_[calls_];
+  ++calls_;
+  if (tally_.empty() || !fit) return;
+  const SurfaceQueries surface(mesh);
+  std::vector<Eigen::Vector3d> X;
+  for (auto& [id, t] : tally_) {
+    X.clear();
+    for (int v : t.sample) X.push_back(X0_[v]);
+    const CentredPoints c(X);
+    FitSums S;
+    for (std::size_t k = 0; k < X.size(); ++k) S.add(c.points[k], c(Xf[t.sample[k]]));
+    const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(S).uncentred(c.centre), surface, MotionKind::rigid);
+    // The stretch from the tracked positions' stretch, and from the rigid fit on the surface
+    // (s = 1, the tracked axis): the better of the two, so that it never fits worse than the
+    // rigid motion it contains.
+    const Motion tracked = fit_stretch(S).uncentred(c.centre);
+    SurfaceFit stretch = fit_onto_surface(X, tracked, surface, MotionKind::stretch);
+    Motion from_rigid = rigid.motion;
+    from_rigid.kind = MotionKind::stretch;
+    from_rigid.a = tracked.a;
+    const SurfaceFit other = fit_onto_surface(X, from_rigid, surface, MotionKind::stretch);
+    if (other.mse < stretch.mse) stretch = other;
+    // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
+    const double s = stretch.motion.s;
+    double sum = 0.0;
+    for (const auto& x : c.points) sum += std::pow((s - 1.0) * x.dot(stretch.motion.a), 2);
+    const double moved = std::sqrt(sum / static_cast<double>(X.size()));
+    // A frame the stretch explains by shrinking the cluster, by more than t_transf, is a
+    // collapse onto the surface.
+    if (stretch.mse <= 0.25 * rigid.mse && s < 1.0 && moved > t_transf_) t.collapsed = true;
+    t.rigid += rigid.mse;
+    t.stretch += stretch.mse;
+    if (std::abs(s - 1.0) > std::abs(t.s - 1.0)) {
+      t.s = s;
+      t.moved = moved;
+    }
+  }
+}
+
+std::vector<KindChange> SurfaceKinds::changes() const {
+  std::vector<KindChange> out;
+  for (const auto& [id, t] : tally_)
+    if (!t.collapsed && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid && t.s > 1.0 && t.moved > t_transf_)
+      out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid, "surfaces"});
+  return out;
+}
+
+}  // namespace meshseq

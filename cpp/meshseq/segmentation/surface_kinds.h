@@ -1,0 +1,83 @@
+// SurfaceKinds: a registered sequence's rigid clusters tested once more for a uniform stretch,
+// read on the frames' own surfaces instead of on the tracked positions.
+//
+// The tracked positions of a registered sequence follow only part of a stretch (the matching
+// flattens it: the generated tubes' stretched part reaches 1.15-1.25 of its length by the last
+// frame, against 1.56) and carry the tracking's own error, so under noise the tests on them
+// (SequenceKinds) leave a stretched part rigid. A frame's surface carries neither. For every
+// rigid cluster, from its frame-0 vertices (every k-th, at most kMaxPoints) onto frame f's
+// triangles, the rigid motion and the uniaxial stretch are fitted (fit_onto_surface; the rigid
+// one from the rigid fit to the tracked positions at f, the stretch from the tracked stretch and
+// from the rigid result, the better kept), so the tracking only gives the start. The cluster is
+// stretched when, over the frames,
+//   - the stretch explains the surfaces: its squared distance to them summed over the frames is
+//     at most a quarter of the rigid fit's (the steps' model selection, as in SequenceKinds);
+//   - it grows: s > 1 at the frame where s is furthest from 1, and at no frame is the stretch
+//     that explains the surface (a quarter of the rigid fit's distance or less) a shrinking one
+//     that moves the cluster by more than t_transf (as below).
+//     A distance to a surface cannot tell a compression from a stretch that flattens the cluster
+//     onto its tangent plane (s -> 0), which any smooth surface lies near: clusters that hold a
+//     joint do that (the decimated horse and the camel: ratios down to 0.16 with s = 0-0.6), and
+//     so does a cluster whose tracking jumps (the horse: a cluster shrinking at some frames and
+//     growing 2.5 times at others);
+//   - the stretch moves the cluster by more than t_transf there: the RMS over the sample of
+//     (s - 1) |(x - c) . a|, what it adds to a rigid motion. This stands for the steps' "and not
+//     by a rigid motion": the rigid fit's own distance to the surface stays under t_transf, as
+//     a distance to a surface does not see a slide along it.
+// Measured (docs/method.md): on the generated tubes the stretched part reads 0.10-0.14 and their
+// rigid parts 0.58 and more; no cluster of the decimated horse, the camel or the gears passes.
+//
+// Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
+//               X0 (frame-0 positions), t_transf (input units), frames (N - 1: how many
+//               times add_frame will be called).
+// add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
+//               start), mesh: frame f's own mesh; f = 1 .. N-1 in order. Only kMaxFrames of
+//               them are fitted (the others return at once).
+// changes()     the rigid clusters found stretched, with their ratio (stretch over rigid squared
+//               distance, summed over the frames), by id.
+// Memory: the samples' indices and a few numbers a cluster; one AABB tree at a time.
+#pragma once
+#include <map>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "meshseq/mesh.h"
+#include "meshseq/segmentation/cluster_kind.h"
+#include "meshseq/segmentation/sequence_kinds.h"
+
+namespace meshseq {
+
+class SurfaceKinds {
+ public:
+  // Points of a cluster fitted at each frame: the fits have at most 9 parameters, and every
+  // k-th vertex spreads over the cluster (the vertex orders of meshes run along their
+  // surfaces). The tubes' stretched part reads 0.10-0.14 with 100 points, 0.14-0.16 with every
+  // vertex (docs/method.md), at a third of the time of 300 points.
+  static constexpr std::size_t kMaxPoints = 100;
+  // Frames fitted: at most this many, spread evenly over the sequence and ending at its last
+  // frame (the ratio is a sum over frames; a sample of them estimates it, as the matching's
+  // roughness is read on 12 pairs).
+  static constexpr int kMaxFrames = 12;
+
+  SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
+               const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames);
+  void add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh);
+  std::vector<KindChange> changes() const;
+
+ private:
+  struct Tally {
+    std::vector<int> sample;           // frame-0 vertices fitted
+    double rigid = 0.0, stretch = 0.0;  // mean squared distances, summed over the frames
+    double s = 1.0;                     // the stretch furthest from 1 over the frames
+    bool collapsed = false;             // at a frame the stretch explains, it shrinks (see above)
+    double moved = 0.0;                 // there: RMS of (s - 1) |(x - c) . a| over the sample
+  };
+  std::vector<Eigen::Vector3d> X0_;
+  double t_transf_;
+  std::vector<bool> fitted_;  // per call of add_frame: whether that frame is fitted
+  std::size_t calls_ = 0;
+  std::map<int, Tally> tally_;  // the rigid clusters
+};
+
+}  // namespace meshseq

@@ -1,0 +1,165 @@
+// fit_onto_surface and SurfaceKinds on a bumpy tube along x (length 3) in three parts: x < 1
+// still, 1 <= x <= 2 stretching along x about x = 1, x > 2 carried along by the stretch. Every
+// frame is the frame-0 mesh with its vertices moved, so its surface is exactly known. The
+// "tracked" positions given as the fits' start follow only half of the stretch, as a matching
+// that flattens it does (docs/method.md, "Kinds over the whole sequence").
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+
+#include "meshseq/fit/horn.h"
+#include "meshseq/fit/stretch_fit.h"
+#include "meshseq/fit/surface_fit.h"
+#include "meshseq/matching/projection.h"
+#include "meshseq/segmentation/surface_kinds.h"
+
+using namespace meshseq;
+
+namespace {
+
+// Rings of `around` vertices at `along` + 1 stations over 0 <= x <= 3, radius 0.3 with bumps
+// along and around the axis (so that a slide along the surface changes the distance to it), the
+// two ends left open.
+TriangleMesh bumpy_tube(int along = 60, int around = 24) {
+  TriangleMesh m;
+  for (int i = 0; i <= along; ++i) {
+    const double x = 3.0 * i / along;
+    for (int j = 0; j < around; ++j) {
+      const double t = 2.0 * M_PI * j / around;
+      const double r = 0.3 * (1.0 + 0.2 * std::cos(3.0 * t + 1.7 * x) + 0.2 * std::sin(5.3 * x));
+      m.V.emplace_back(x, r * std::cos(t), r * std::sin(t));
+    }
+  }
+  for (int i = 0; i < along; ++i)
+    for (int j = 0; j < around; ++j) {
+      const int a = i * around + j, b = i * around + (j + 1) % around, c = a + around, d = b + around;
+      m.F.push_back({a, b, d});
+      m.F.push_back({a, d, c});
+    }
+  return m;
+}
+
+// x stretched by s between 1 and 2 (about x = 1); beyond 2 carried along.
+Eigen::Vector3d stretched(const Eigen::Vector3d& p, double s) {
+  Eigen::Vector3d q = p;
+  if (p.x() > 2.0) q.x() += (s - 1.0);
+  else if (p.x() > 1.0) q.x() = 1.0 + s * (p.x() - 1.0);
+  return q;
+}
+
+int part_of(const Eigen::Vector3d& p) { return p.x() < 1.0 ? 0 : (p.x() <= 2.0 ? 1 : 2); }
+
+FitSums sums(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& Y) {
+  FitSums S;
+  for (std::size_t k = 0; k < X.size(); ++k) S.add(X[k], Y[k]);
+  return S;
+}
+
+}  // namespace
+
+TEST_CASE("Fitted onto the next surface, a stretch the start followed by half is found whole", "[surface]") {
+  const TriangleMesh m0 = bumpy_tube();
+  TriangleMesh m1 = m0;
+  for (auto& v : m1.V) v = stretched(v, 1.3);
+  std::vector<Eigen::Vector3d> X, half;
+  for (const auto& v : m0.V)
+    if (part_of(v) == 1) {
+      X.push_back(v);
+      half.push_back(stretched(v, 1.15));
+    }
+  const SurfaceQueries surface(m1);
+  const SurfaceFit stretch = fit_onto_surface(X, fit_stretch(sums(X, half)), surface, MotionKind::stretch);
+  const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(sums(X, half)), surface, MotionKind::rigid);
+  CHECK(stretch.motion.kind == MotionKind::stretch);
+  CHECK(stretch.motion.s == Approx(1.3).margin(0.01));
+  CHECK(std::abs(stretch.motion.a.x()) == Approx(1.0).margin(1e-3));
+  CHECK(std::sqrt(stretch.mse) < 1e-3);      // on the surface, tube units (length 3)
+  CHECK(stretch.mse < 0.05 * rigid.mse);     // a rigid motion cannot follow it
+  CHECK(rigid.motion.kind == MotionKind::rigid);
+  CHECK((rigid.motion.L - rigid.motion.R).norm() == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("A rigid motion is recovered onto the surface, and the stretch fit keeps s near 1", "[surface]") {
+  const TriangleMesh m0 = bumpy_tube();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(0.02, -0.01, 0.03);
+  TriangleMesh m1 = m0;
+  for (auto& v : m1.V) v = R * v + t;
+  std::vector<Eigen::Vector3d> X, start;
+  for (const auto& v : m0.V)
+    if (part_of(v) == 2) {
+      X.push_back(v);
+      start.push_back(v + Eigen::Vector3d(0.01, 0.0, 0.0));  // a start off by a slide
+    }
+  const SurfaceQueries surface(m1);
+  const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(sums(X, start)), surface, MotionKind::rigid);
+  CHECK((rigid.motion.R - R).norm() < 1e-3);
+  CHECK((rigid.motion.b - t).norm() < 1e-3);
+  CHECK(std::sqrt(rigid.mse) < 1e-4);
+  Motion from_rigid = rigid.motion;
+  from_rigid.kind = MotionKind::stretch;
+  const SurfaceFit stretch = fit_onto_surface(X, from_rigid, surface, MotionKind::stretch);
+  CHECK(stretch.motion.s == Approx(1.0).margin(1e-2));
+  CHECK(stretch.mse <= rigid.mse * (1.0 + 1e-9));
+}
+
+namespace {
+// SurfaceKinds over `frames` frames of the tube whose middle part grows by `rate` a frame
+// (shrinks for rate < 0), all three parts labelled as the steps would leave them: the still
+// part static, the other two rigid.
+std::vector<KindChange> surface_kinds(double rate, int frames = 6) {
+  const TriangleMesh m0 = bumpy_tube();
+  std::vector<int> labels;
+  for (const auto& v : m0.V) labels.push_back(part_of(v));
+  const std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
+  SurfaceKinds k(labels, kinds, m0.V, 0.01, frames);
+  for (int f = 1; f <= frames; ++f) {
+    const double s = 1.0 + rate * f;
+    TriangleMesh mf = m0;
+    std::vector<Eigen::Vector3d> tracked(m0.V.size());
+    for (std::size_t v = 0; v < m0.V.size(); ++v) {
+      mf.V[v] = stretched(m0.V[v], s);
+      tracked[v] = stretched(m0.V[v], 1.0 + 0.5 * rate * f);  // half the stretch
+    }
+    k.add_frame(tracked, mf);
+  }
+  return k.changes();
+}
+}  // namespace
+
+TEST_CASE("A growing part the tracking follows by half is stretched on the surfaces; the part it carries stays rigid",
+          "[surface]") {
+  const auto changes = surface_kinds(0.08);
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].to == ClusterKind::stretched);
+  CHECK(changes[0].ratio < 0.05);
+}
+
+TEST_CASE("A shrinking part is not read as stretched on the surfaces (a collapse would look the same)", "[surface]") {
+  CHECK(surface_kinds(-0.05).empty());
+}
+
+TEST_CASE("No part moves: nothing is stretched on the surfaces", "[surface]") {
+  CHECK(surface_kinds(0.0).empty());
+}
+
+TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[surface]") {
+  // 30 frames of a part that grows only at the last one: still found.
+  const TriangleMesh m0 = bumpy_tube(30, 12);
+  std::vector<int> labels;
+  for (const auto& v : m0.V) labels.push_back(part_of(v));
+  SurfaceKinds k(labels, {{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, m0.V, 0.01,
+                 30);
+  for (int f = 1; f <= 30; ++f) {
+    TriangleMesh mf = m0;
+    std::vector<Eigen::Vector3d> tracked = m0.V;
+    for (auto& v : mf.V) v = stretched(v, f == 30 ? 1.4 : 1.0);
+    for (auto& v : tracked) v = stretched(v, f == 30 ? 1.2 : 1.0);
+    k.add_frame(tracked, mf);
+  }
+  const auto changes = k.changes();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+}
