@@ -26,8 +26,8 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
     const auto k = kind_of.find(labels[v]);
     if (k != kind_of.end() && k->second == ClusterKind::rigid) members[labels[v]].push_back(static_cast<int>(v));
   }
-  // Every k-th member in vertex order: the meshes' vertex orders run along their surfaces, so
-  // the sample spreads over the cluster.
+  // Every k-th member in index order: spread over the cluster whether the mesh's vertex order
+  // runs along its surface (as a generated or scanned grid's does) or is shuffled.
   for (const auto& [id, m] : members) {
     Tally& t = tally_[id];
     const std::size_t step = (m.size() + kMaxPoints - 1) / kMaxPoints;

@@ -51,9 +51,9 @@ namespace meshseq {
 class SurfaceKinds {
  public:
   // Points of a cluster fitted at each frame: the fits have at most 9 parameters, and every
-  // k-th vertex spreads over the cluster (the vertex orders of meshes run along their
-  // surfaces). The tubes' stretched part reads 0.10-0.14 with 100 points, 0.14-0.16 with every
-  // vertex (docs/method.md), at a third of the time of 300 points.
+  // k-th vertex in index order spreads over the cluster (see the .cpp). The tubes' stretched
+  // part reads 0.10-0.14 with 100 points, 0.14-0.16 with every vertex (docs/method.md), at a
+  // third of the time of 300 points.
   static constexpr std::size_t kMaxPoints = 100;
   // Frames fitted: at most this many, spread evenly over the sequence and ending at its last
   // frame (the ratio is a sum over frames; a sample of them estimates it, as the matching's
