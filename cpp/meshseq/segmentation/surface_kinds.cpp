@@ -15,7 +15,7 @@ namespace meshseq {
 
 SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                            const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames)
-    : X0_(X0), t_transf_(t_transf), fitted_(static_cast<std::size_t>(std::max(frames, 0)), false) {
+    : vertices_(X0.size()), t_transf_(t_transf), fitted_(static_cast<std::size_t>(std::max(frames, 0)), false) {
   // kMaxFrames calls spread evenly, the last one always among them.
   const int m = std::min(frames, kMaxFrames);
   for (int i = 1; i <= m; ++i)
@@ -31,28 +31,29 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
   for (const auto& [id, m] : members) {
     Tally& t = tally_[id];
     const std::size_t step = (m.size() + kMaxPoints - 1) / kMaxPoints;
-    for (std::size_t i = 0; i < m.size(); i += step) t.sample.push_back(m[i]);
+    for (std::size_t i = 0; i < m.size(); i += step) {
+      t.sample.push_back(m[i]);
+      t.at_rest.push_back(X0[m[i]]);
+    }
+    t.centre = centroid(t.at_rest);
   }
 }
 
 void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
-  if (Xf.size() != X0_.size()) throw std::invalid_argument("SurfaceKinds: one position per frame-0 vertex");
+  if (Xf.size() != vertices_) throw std::invalid_argument("SurfaceKinds: one position per frame-0 vertex");
   const bool fit = calls_ < fitted_.size() && fitted_[calls_];
   ++calls_;
   if (tally_.empty() || !fit) return;
   const SurfaceQueries surface(mesh);
-  std::vector<Eigen::Vector3d> X;
   for (auto& [id, t] : tally_) {
-    X.clear();
-    for (int v : t.sample) X.push_back(X0_[v]);
-    const CentredPoints c(X);
-    FitSums S;
-    for (std::size_t k = 0; k < X.size(); ++k) S.add(c.points[k], c(Xf[t.sample[k]]));
-    const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(S).uncentred(c.centre), surface, MotionKind::rigid);
+    const std::vector<Eigen::Vector3d>& X = t.at_rest;
+    FitSums S;  // frame 0 -> the tracked positions, about the sample's centroid
+    for (std::size_t k = 0; k < X.size(); ++k) S.add(X[k] - t.centre, Xf[t.sample[k]] - t.centre);
+    const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(S).uncentred(t.centre), surface, MotionKind::rigid);
     // The stretch from the tracked positions' stretch, and from the rigid fit on the surface
     // (s = 1, the tracked axis): the better of the two, so that it never fits worse than the
     // rigid motion it contains.
-    const Motion tracked = fit_stretch(S).uncentred(c.centre);
+    const Motion tracked = fit_stretch(S).uncentred(t.centre);
     SurfaceFit stretch = fit_onto_surface(X, tracked, surface, MotionKind::stretch);
     Motion from_rigid = rigid.motion;
     from_rigid.kind = MotionKind::stretch;
@@ -62,7 +63,7 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
     // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
     const double s = stretch.motion.s;
     double sum = 0.0;
-    for (const auto& x : c.points) sum += std::pow((s - 1.0) * x.dot(stretch.motion.a), 2);
+    for (const auto& x : X) sum += std::pow((s - 1.0) * (x - t.centre).dot(stretch.motion.a), 2);
     const double moved = std::sqrt(sum / static_cast<double>(X.size()));
     // A frame the stretch explains by shrinking the cluster, by more than t_transf, is a
     // collapse onto the surface.

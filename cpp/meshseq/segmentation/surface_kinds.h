@@ -67,13 +67,15 @@ class SurfaceKinds {
 
  private:
   struct Tally {
-    std::vector<int> sample;           // frame-0 vertices fitted
+    std::vector<int> sample;            // frame-0 vertices fitted
+    std::vector<Eigen::Vector3d> at_rest;  // their frame-0 positions
+    Eigen::Vector3d centre;             // and the centroid of those
     double rigid = 0.0, stretch = 0.0;  // mean squared distances, summed over the frames
     double s = 1.0;                     // the stretch furthest from 1 over the frames
     bool collapsed = false;             // at a frame the stretch explains, it shrinks (see above)
     double moved = 0.0;                 // there: RMS of (s - 1) |(x - c) . a| over the sample
   };
-  std::vector<Eigen::Vector3d> X0_;
+  std::size_t vertices_;  // frame 0's vertex count
   double t_transf_;
   std::vector<bool> fitted_;  // per call of add_frame: whether that frame is fitted
   std::size_t calls_ = 0;
