@@ -465,8 +465,8 @@ PYBIND11_MODULE(_core, mod) {
         if (!progress.is_none()) pr = [&](const std::string& stage, int pass) { progress(stage, pass); };
         SurfacesPass su;
         if (!surfaces.is_none())
-          su = [&](const SurfaceUse& use) {
-            for (const auto& XVF : surfaces()) {
+          su = [&](const std::vector<int>& frames, const SurfaceUse& use) {
+            for (const auto& XVF : surfaces(frames)) {
               const auto t = XVF.cast<py::tuple>();
               use(to_points(t[0].cast<F64>(), "X"), to_mesh(t[1].cast<F64>(), t[2].cast<I32>()));
             }
@@ -481,9 +481,10 @@ PYBIND11_MODULE(_core, mod) {
       "the (X, D) of every step, as\n"
       "add_step took them; progress(stage, pass) is called after each pass; registered: the steps\n"
       "come from a matching (the relaxation then works on the steps); point_noise: sigma of the\n"
-      "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown); surfaces() (registered only, may be\n"
-      "None) iterates (X, V, F) for frames 1..N-1: the positions as positions() gives them and the\n"
-      "frame's own mesh, for the kind test on the surfaces. Returns the splits made.");
+      "positions' noise (ThresholdEstimator's 'sigma'; 0: unknown); surfaces(frames) (registered only,\n"
+      "may be None) iterates (X, V, F) for each of frames (a list, ascending, of 1..N-1): the\n"
+      "positions as positions() gives them and the frame's own mesh, for the kind test on the\n"
+      "surfaces. Returns the splits made.");
 
   py::class_<Segmenter>(mod, "Segmenter")
       .def(py::init([](const F64& V, const I32& F, const Params& p) { return new Segmenter(to_mesh(V, F), p); }),

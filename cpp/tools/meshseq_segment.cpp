@@ -305,14 +305,14 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
                     const std::vector<Eigen::Vector3d>& D) { use(X, D); },
                 nullptr);
     };
-    // With a matching, the tracked positions and each kept frame's own mesh, for the kind test
-    // on the surfaces.
+    // With a matching, the tracked positions and the own meshes of the kept frames asked for,
+    // for the kind test on the surfaces.
     SurfacesPass surfaces;
     if (matched)
-      surfaces = [&](const SurfaceUse& use) {
-        for (std::size_t k = 1; k < keep.size(); ++k) {
-          const TriangleMesh m = mesh_at(k);
-          use(tracked(k, m), m);
+      surfaces = [&](const std::vector<int>& wanted, const SurfaceUse& use) {
+        for (int k : wanted) {
+          const TriangleMesh m = mesh_at(static_cast<std::size_t>(k));
+          use(tracked(static_cast<std::size_t>(k), m), m);
         }
       };
     finish_over_sequence(seg, f0.V, positions, steps_pass, [&](const std::string& stage, int pass) {

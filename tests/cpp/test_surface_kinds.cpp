@@ -114,7 +114,8 @@ std::vector<KindChange> surface_kinds(double rate, int frames = 6) {
   for (const auto& v : m0.V) labels.push_back(part_of(v));
   const std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
   SurfaceKinds k(labels, kinds, m0.V, 0.01, frames);
-  for (int f = 1; f <= frames; ++f) {
+  REQUIRE(static_cast<int>(k.frames().size()) == frames);  // under kMaxFrames: every frame
+  for (int f : k.frames()) {
     const double s = 1.0 + rate * f;
     TriangleMesh mf = m0;
     std::vector<Eigen::Vector3d> tracked(m0.V.size());
@@ -152,7 +153,10 @@ TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[
   for (const auto& v : m0.V) labels.push_back(part_of(v));
   SurfaceKinds k(labels, {{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, m0.V, 0.01,
                  30);
-  for (int f = 1; f <= 30; ++f) {
+  REQUIRE(k.frames().size() == static_cast<std::size_t>(SurfaceKinds::kMaxFrames));
+  CHECK(k.frames().front() >= 1);
+  CHECK(k.frames().back() == 30);
+  for (int f : k.frames()) {
     TriangleMesh mf = m0;
     std::vector<Eigen::Vector3d> tracked = m0.V;
     for (auto& v : mf.V) v = stretched(v, f == 30 ? 1.4 : 1.0);

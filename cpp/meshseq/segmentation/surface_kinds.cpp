@@ -15,11 +15,7 @@ namespace meshseq {
 
 SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                            const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames)
-    : vertices_(X0.size()), t_transf_(t_transf), fitted_(static_cast<std::size_t>(std::max(frames, 0)), false) {
-  // kMaxFrames calls spread evenly, the last one always among them.
-  const int m = std::min(frames, kMaxFrames);
-  for (int i = 1; i <= m; ++i)
-    fitted_[static_cast<std::size_t>(std::lround(static_cast<double>(i) * frames / m)) - 1] = true;
+    : vertices_(X0.size()), t_transf_(t_transf) {
   if (labels.size() != X0.size()) throw std::invalid_argument("SurfaceKinds: one label per frame-0 vertex");
   std::map<int, std::vector<int>> members;
   for (std::size_t v = 0; v < labels.size(); ++v) {
@@ -37,13 +33,15 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
     }
     t.centre = centroid(t.at_rest);
   }
+  // kMaxFrames frames spread evenly, the last one always among them.
+  const int m = std::min(frames, kMaxFrames);
+  if (!tally_.empty())
+    for (int i = 1; i <= m; ++i) frames_.push_back(static_cast<int>(std::lround(static_cast<double>(i) * frames / m)));
 }
 
 void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
   if (Xf.size() != vertices_) throw std::invalid_argument("SurfaceKinds: one position per frame-0 vertex");
-  const bool fit = calls_ < fitted_.size() && fitted_[calls_];
-  ++calls_;
-  if (tally_.empty() || !fit) return;
+  if (tally_.empty()) return;
   const SurfaceQueries surface(mesh);
   for (auto& [id, t] : tally_) {
     const std::vector<Eigen::Vector3d>& X = t.at_rest;

@@ -28,11 +28,12 @@
 // rigid parts 0.58 and more; no cluster of the decimated horse, the camel or the gears passes.
 //
 // Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
-//               X0 (frame-0 positions), t_transf (input units), frames (N - 1: how many
-//               times add_frame will be called).
+//               X0 (frame-0 positions), t_transf (input units), frames (N - 1: the frames
+//               after frame 0).
+// frames()      the frames f (of 1 .. N-1, ascending) to fit: at most kMaxFrames, spread evenly
+//               and ending at N - 1; none when no cluster is rigid.
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
-//               start), mesh: frame f's own mesh; f = 1 .. N-1 in order. Only kMaxFrames of
-//               them are fitted (the others return at once).
+//               start), mesh: frame f's own mesh; for each f of frames(), in order.
 // changes()     the rigid clusters found stretched, with their ratio (stretch over rigid squared
 //               distance, summed over the frames), by id.
 // Memory: the samples' indices and a few numbers a cluster; one AABB tree at a time.
@@ -62,6 +63,7 @@ class SurfaceKinds {
 
   SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames);
+  const std::vector<int>& frames() const { return frames_; }
   void add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh);
   std::vector<KindChange> changes() const;
 
@@ -77,8 +79,7 @@ class SurfaceKinds {
   };
   std::size_t vertices_;  // frame 0's vertex count
   double t_transf_;
-  std::vector<bool> fitted_;  // per call of add_frame: whether that frame is fitted
-  std::size_t calls_ = 0;
+  std::vector<int> frames_;  // see frames()
   std::map<int, Tally> tally_;  // the rigid clusters
 };
 

@@ -181,12 +181,14 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // the tracking's error.
   if (registered && surfaces) {
     SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
-    surfaces([&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-    tick("kinds on the surfaces");
-    const auto changes = k.changes();
-    if (!changes.empty()) {
-      seg.apply_kinds(changes);
-      relax();
+    if (!k.frames().empty()) {
+      surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+      tick("kinds on the surfaces");
+      const auto changes = k.changes();
+      if (!changes.empty()) {
+        seg.apply_kinds(changes);
+        relax();
+      }
     }
   }
 

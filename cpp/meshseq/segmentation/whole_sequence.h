@@ -36,9 +36,10 @@
 // steps       steps(use) calls use(X, D) for every step in order, as Segmenter::add_step took them.
 // progress    progress(stage, pass): called after each pass (may be empty).
 // registered  the steps come from a matching (see 1.).
-// surfaces   surfaces(use) calls use(Xf, mesh) for f = 1 .. N-1 in order: the positions of
-//             the frame-0 vertices (as positions gives them) and frame f's own mesh; for a
-//             registered sequence's kind test on the surfaces (may be empty: not run).
+// surfaces   surfaces(frames, use) calls use(Xf, mesh) for each f of frames (ascending, of
+//             1 .. N-1), reading only those: the positions of the frame-0 vertices at f (as
+//             positions gives them) and frame f's own mesh; for a registered sequence's kind
+//             test on the surfaces (may be empty: not run).
 // point_noise sigma per coordinate of the positions' noise (Thresholds::sigma; 0: unknown): for
 //             a dynamic mesh, the split search then also makes a split that leaves its sides
 //             rigid up to that noise (PartSplit, noise_per_pair = 6 sigma^2: the noise of frame
@@ -60,7 +61,7 @@ using PositionsPass = std::function<void(const PointsUse&)>;
 using StepsPass = std::function<void(const StepUse&)>;
 using PassProgress = std::function<void(const std::string&, int)>;
 using SurfaceUse = std::function<void(const std::vector<Eigen::Vector3d>&, const TriangleMesh&)>;
-using SurfacesPass = std::function<void(const SurfaceUse&)>;
+using SurfacesPass = std::function<void(const std::vector<int>&, const SurfaceUse&)>;
 
 std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen::Vector3d>& X0,
                                        const PositionsPass& positions, const StepsPass& steps,

@@ -140,13 +140,16 @@ def _positions(src: FrameSource, store, n0: int, kept=None):
         yield X
 
 
-def _surfaces(src: FrameSource, store, n0: int, kept=None):
+def _surfaces(src: FrameSource, store, n0: int, kept=None, only=None):
     """(X, V, F) at the frames of `kept` from the second on (None: frames 1 .. N-1) of a
     registered sequence: the tracked positions of the frame-0 vertices, as _positions gives them,
-    and the frame's own mesh (the kind test on the surfaces)."""
+    and the frame's own mesh (the kind test on the surfaces). only: the positions in that list
+    of frames (1, 2, ...) to read, ascending (None: all of them); the others are only tracked
+    through."""
     from ..tracking import tracks
 
-    wanted = set(_frames(src, kept)[1:])
+    frames = _frames(src, kept)
+    wanted = set(frames[1:]) if only is None else {frames[i] for i in only}
     for k, track in enumerate(tracks(store, n0)):
         if k in wanted:
             V, F = src.mesh(k)
@@ -172,7 +175,7 @@ def finish_over_sequence(seg, src: FrameSource, store, V0: np.ndarray, progress:
     made = _core.finish_over_sequence(seg, V0, lambda: _positions(src, store, len(V0), kept),
                                       lambda: _steps(src, store, "", False, kept), tick, registered=store is not None,
                                       point_noise=point_noise,
-                                      surfaces=None if store is None else lambda: _surfaces(src, store, len(V0), kept))
+                                      surfaces=None if store is None else lambda only: _surfaces(src, store, len(V0), kept, only))
     bar.close()
     return made
 
