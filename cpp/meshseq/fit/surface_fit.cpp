@@ -43,6 +43,12 @@ struct Model {
   }
 };
 
+// The signed distance of d = y - q along the normal n of q's triangle; |d| on a degenerate
+// triangle (zero normal).
+double plane_distance(const Eigen::Vector3d& n, const Eigen::Vector3d& d) {
+  return n.squaredNorm() > 0.0 ? n.dot(d) : d.norm();
+}
+
 struct Evaluation {
   std::vector<Eigen::Vector3d> Y;
   ClosestPoints near;
@@ -65,9 +71,7 @@ Evaluation evaluate(const Motion& m, const std::vector<Eigen::Vector3d>& X, cons
   e.r.resize(static_cast<Eigen::Index>(X.size()));
   double sum = 0.0;
   for (std::size_t k = 0; k < X.size(); ++k) {
-    const Eigen::Vector3d d = e.Y[k] - e.near.points[k];
-    const Eigen::Vector3d& n = e.near.normals[k];
-    e.r[static_cast<Eigen::Index>(k)] = n.squaredNorm() > 0.0 ? n.dot(d) : d.norm();
+    e.r[static_cast<Eigen::Index>(k)] = plane_distance(e.near.normals[k], e.Y[k] - e.near.points[k]);
     sum += e.r[static_cast<Eigen::Index>(k)] * e.r[static_cast<Eigen::Index>(k)];
   }
   e.cost = X.empty() ? 0.0 : sum / static_cast<double>(X.size());
@@ -108,9 +112,7 @@ SurfaceFit fit_onto_surface(const std::vector<Eigen::Vector3d>& X, const Motion&
         q[j] += h;
         move(model.motion(q), X, Yh);
         for (Eigen::Index k = 0; k < n; ++k) {
-          const Eigen::Vector3d& nk = cur.near.normals[k];
-          const Eigen::Vector3d d = Yh[k] - cur.near.points[k];
-          J(k, j) = ((nk.squaredNorm() > 0.0 ? nk.dot(d) : d.norm()) - cur.r[k]) / h;
+          J(k, j) = (plane_distance(cur.near.normals[k], Yh[k] - cur.near.points[k]) - cur.r[k]) / h;
         }
       }
       const Eigen::MatrixXd A = J.transpose() * J;
