@@ -38,6 +38,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
   cpp/meshseq/segmentation/surface_kinds.cpp
+  cpp/meshseq/segmentation/surface_misfit.cpp
   cpp/meshseq/segmentation/sequence_static.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
   cpp/meshseq/segmentation/sequence_dates.cpp

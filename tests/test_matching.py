@@ -596,6 +596,35 @@ def test_a_registered_sequence_with_a_stride_labels_every_frame():
     assert len(result.document["matching"]["pairs"]) == 12  # every consecutive pair
 
 
+def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
+    """Without --stride, a registered sequence of 9 frames or more is segmented at every stride
+    that leaves 4 steps, and the one whose clusters leave the fewest vertices off the frames' own
+    surfaces (within 2 x) is kept (SurfaceMisfit): both programs read the same saved matching to
+    the same stride, text and clusters."""
+    from conftest import write_obj
+
+    seq = synthetic.unconstrained_tube(frames=9, vertices=1000, seed=1)
+    d = tmp_path / "seq"
+    d.mkdir()
+    paths = []
+    for k, (V, F) in enumerate(seq.frames):
+        paths.append(str(d / f"f{k}.obj"))
+        write_obj(paths[-1], V, F)
+    m = tmp_path / "m"
+    match_sequence(FrameSource(paths), MatchOptions(workers=2), str(m))
+    py = meshseq.segment(paths, matching=str(m))
+    derived = py.parameters["derived"]["stride"]
+    assert "k = 1: " in derived and "k = 2: " in derived and "k = 4" not in derived
+    assert derived.startswith(f"{py.parameters['stride']}: ")
+    proc = subprocess.run(["meshseq-segment", *paths, "--matching", str(m), "-o",
+                           str(tmp_path / "cpp"), "--quiet"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    cpp = json.loads((tmp_path / "cpp" / "segmentation.json").read_text())
+    assert cpp["parameters"]["stride"] == py.parameters["stride"]
+    assert cpp["parameters"]["derived"]["stride"] == derived
+    assert cpp["final_clusters"] == py.final_clusters
+
+
 def test_the_smoothing_is_decided_on_a_sample_of_the_pairs(tmp_path, monkeypatch):
     """A 16-frame noisy tube (15 pairs): ROUGHNESS_PAIRS of its pairs, spread evenly, are read
     unsmoothed, and their median asks for the same smoothing as all 15 would; every pair is

@@ -22,6 +22,7 @@
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
 #include "meshseq/segmentation/stride.h"
+#include "meshseq/segmentation/surface_misfit.h"
 #include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
@@ -236,6 +237,21 @@ PYBIND11_MODULE(_core, mod) {
       d["longest"] = g.longest;
       return d;
     };
+    // Frame-0 labels of each segmentation, and the kind (as segmentation.json names it) of each
+    // of its final clusters.
+    auto labels_of = [](const std::vector<I32>& labels) {
+      std::vector<std::vector<int>> L;
+      for (const auto& l : labels) L.emplace_back(l.data(), l.data() + l.size());
+      return L;
+    };
+    auto kinds_of = [](const std::vector<std::map<int, std::string>>& kinds) {
+      std::vector<std::map<int, ClusterKind>> K(kinds.size());
+      for (std::size_t j = 0; j < kinds.size(); ++j)
+        for (const auto& [id, kind] : kinds[j])
+          K[j][id] = kind == "static" ? ClusterKind::static_
+                     : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+      return K;
+    };
     auto gate_of = [](const py::dict& d) {
       StrideGate g;
       g.try_strides = d["try_strides"].cast<bool>();
@@ -255,14 +271,7 @@ PYBIND11_MODULE(_core, mod) {
         "sequence_errors",
         [=](const py::function& frame_at, std::size_t n, const std::vector<I32>& labels,
             const std::vector<std::map<int, std::string>>& kinds) {
-          std::vector<std::vector<int>> L;
-          for (const auto& l : labels) L.emplace_back(l.data(), l.data() + l.size());
-          std::vector<std::map<int, ClusterKind>> K(kinds.size());
-          for (std::size_t j = 0; j < kinds.size(); ++j)
-            for (const auto& [id, kind] : kinds[j])
-              K[j][id] = kind == "static" ? ClusterKind::static_
-                         : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
-          return sequence_errors(frames_of(frame_at), n, L, K);
+          return sequence_errors(frames_of(frame_at), n, labels_of(labels), kinds_of(kinds));
         },
         py::arg("frame_at"), py::arg("n"), py::arg("labels"), py::arg("kinds"),
         "Per segmentation (frame-0 labels, kind of each final cluster): mean squared residual a vertex "
@@ -277,6 +286,37 @@ PYBIND11_MODULE(_core, mod) {
         },
         py::arg("gate"), py::arg("n"), py::arg("ks"), py::arg("errors"), py::arg("diag"),
         "(k, how): the smallest of ks within 2 x the best error; k = 1 when the gate says no tries.");
+    mod.def(
+        "pick_registered_stride",
+        [](std::size_t n, const std::vector<int>& ks, const std::vector<double>& shares) {
+          const StrideChoice c = ks.size() > 1 ? pick_registered_stride(ks, shares) : stride_without_tries({}, n);
+          return py::make_tuple(c.k, c.how);
+        },
+        py::arg("n"), py::arg("ks"), py::arg("shares"),
+        "(k, how) for a registered sequence of n frames: the smallest of ks (strides(n)) within 2 x the\n"
+        "best SurfaceMisfit share; k = 1 when ks holds one stride only.");
+    py::class_<SurfaceMisfit>(mod, "SurfaceMisfit",
+                              "The error that chooses a registered sequence's stride "
+                              "(meshseq/segmentation/surface_misfit.h).")
+        .def(py::init([=](const std::vector<I32>& labels, const std::vector<std::map<int, std::string>>& kinds,
+                          const F64& X0, double t_transf, int frames) {
+               return new SurfaceMisfit(labels_of(labels), kinds_of(kinds), to_points(X0, "X0"), t_transf, frames);
+             }),
+             py::arg("labels"), py::arg("kinds"), py::arg("X0"), py::arg("t_transf"), py::arg("frames"),
+             "labels: per segmentation, the final cluster of every frame-0 vertex; kinds: per segmentation,\n"
+             "cluster id -> 'static' / 'stretched' / 'rigid'; X0 (n,3); t_transf in input units; frames: N - 1.")
+        .def_property_readonly("frames", &SurfaceMisfit::frames, "The frames (1 .. N-1) add_frame takes, in order.")
+        .def(
+            "add_frame",
+            [](SurfaceMisfit& m, const F64& X, const F64& V, const I32& F) {
+              const auto x = to_points(X, "X");
+              const TriangleMesh mesh = to_mesh(V, F);
+              py::gil_scoped_release nogil;
+              m.add_frame(x, mesh);
+            },
+            py::arg("X"), py::arg("V"), py::arg("F"),
+            "X (n,3): the tracked positions at the frame of the frame-0 vertices; V, F: the frame's own mesh.")
+        .def("errors", &SurfaceMisfit::errors, "Per segmentation: the share of vertex-frames left further than t_transf.");
   }
 
   mod.def(

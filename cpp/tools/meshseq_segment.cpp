@@ -11,8 +11,8 @@
 // nothing. --stride K segments every K-th frame (and the last): a dynamic mesh's labels hold for
 // every frame; with a matching each step sums its pairs' displacements along the tracks, and
 // every frame is labelled through the tracking. The document gives every step as the input
-// frame it starts at. Without it a dynamic mesh's stride is derived as meshseq segment derives
-// it (segmentation/stride.h); a matched sequence's is 1.
+// frame it starts at. Without it the stride is derived as meshseq segment derives it
+// (segmentation/stride.h; a matched sequence's on the frames' surfaces, surface_misfit.h).
 // Frames are read one at a time (twice when thresholds are derived), so memory
 // holds two frames whatever the sequence length. Exit 0 on success, 1 on bad input or
 // output (one line on stderr naming the file), 2 on bad usage.
@@ -41,6 +41,7 @@
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
 #include "meshseq/segmentation/stride.h"
+#include "meshseq/segmentation/surface_misfit.h"
 #include "meshseq/segmentation/whole_sequence.h"
 #include "meshseq/segmentation/thresholds.h"
 
@@ -60,7 +61,7 @@ struct Options {
   std::optional<int> relax_rounds;  // default: 2 (with a matching, over every step's motion)
   std::optional<double> merge_limit;  // default: kMergeLimit
   std::optional<int> splits;         // default: -1 (until none pays); with a matching over every step's motion
-  std::optional<int> stride;         // every stride-th frame is segmented; default: derived (dynamic meshes)
+  std::optional<int> stride;         // every stride-th frame is segmented; default: derived
   bool quiet = false;
 };
 
@@ -348,13 +349,39 @@ int main(int argc, char** argv) {
     po.quiet = o.quiet || !::isatty(2);
     const std::size_t n = files.size();
 
-    // The stride: given, or derived for a dynamic mesh (segmentation/stride.h), as meshseq does.
+    // The stride: given, or derived (segmentation/stride.h; a registered sequence's from its
+    // surfaces, segmentation/surface_misfit.h), as meshseq does.
     int k = o.stride ? *o.stride : 1;
     std::string how;
     Run chosen = segment_frames(o, po, frames, stride_frames(n, k), f0, unit);
     if (!o.stride && matched) {
-      how = "1: not derived for a registered sequence (the tracking's drift fills the error that "
-          "chooses it, alike for every stride; docs/method.md)";
+      // Every stride segmented, the error read on the frames' own surfaces (SurfaceMisfit).
+      const std::vector<int> ks = strides(n);
+      if (ks.size() == 1) {
+        how = stride_without_tries({}, n).how;
+      } else {
+        std::vector<Run> runs;
+        runs.push_back(std::move(chosen));
+        for (std::size_t j = 1; j < ks.size(); ++j) runs.push_back(segment_frames(o, po, frames, stride_frames(n, ks[j]), f0, unit));
+        std::vector<std::vector<int>> labels;
+        std::vector<std::map<int, ClusterKind>> kinds;
+        for (const Run& r : runs) {
+          labels.push_back(r.seg->labels());
+          kinds.push_back(final_kinds(*r.seg));
+        }
+        SurfaceMisfit misfit(labels, kinds, f0.V, runs[0].seg->params().t_transf, static_cast<int>(n) - 1);
+        const std::vector<std::vector<int>>& tracks = runs[0].tracks;  // the same for every stride
+        for (int f : misfit.frames()) {
+          const TriangleMesh m = frames.get(static_cast<std::size_t>(f));
+          std::vector<Eigen::Vector3d> X(tracks[f].size());
+          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[f][a]];
+          misfit.add_frame(X, m);
+        }
+        const StrideChoice c = pick_registered_stride(ks, misfit.errors());
+        k = c.k;
+        how = c.how;
+        chosen = std::move(runs[std::find(ks.begin(), ks.end(), k) - ks.begin()]);
+      }
     } else if (!o.stride) {
       const FrameVertices at = [&](std::size_t f) { return f == 0 ? f0.V : frame(frames, f, f0).V; };
       const StrideGate gate = strides_worth_trying(at, n, chosen.seg->params().t_static);

@@ -65,9 +65,9 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
                         "registered sequence compares every step's motion)")
     p.add_argument("--stride", type=int, default=None, metavar="K",
                    help="segment on steps of K frames (every K-th frame and the last); every frame is still "
-                        "labelled (a registered sequence sums each step's pairs along the tracks). Default: derived "
-                        "for a dynamic mesh, longer steps when the noise hides the motion of single steps; 1 for a "
-                        "registered sequence")
+                        "labelled (a registered sequence sums each step's pairs along the tracks). Default: derived, "
+                        "longer steps when the noise hides the motion of single steps (a registered sequence: read on "
+                        "the frames' own surfaces)")
     p.add_argument("--no-preview", action="store_true", help="do not render preview.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 

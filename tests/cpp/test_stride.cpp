@@ -65,3 +65,13 @@ TEST_CASE("The smallest stride within twice the best error wins", "[stride]") {
   CHECK(c.how.rfind("2: ", 0) == 0);
   CHECK(c.how.find("k = 1: 1, k = 2: 0.25") != std::string::npos);  // errors / diagonal^2
 }
+
+TEST_CASE("A registered sequence takes the smallest stride within twice the best share off its surfaces", "[stride]") {
+  // The shares of the 40-frame noisy tubes of seeds 1 and 3 (docs/method.md).
+  CHECK(pick_registered_stride({1, 2, 4, 8}, {0.0408, 0.0297, 0.0104, 0.138}).k == 4);
+  CHECK(pick_registered_stride({1, 2, 4, 8}, {0.0138, 0.0114, 0.0098, 0.0136}).k == 1);
+  const StrideChoice c = pick_registered_stride({1, 2}, {0.02, 0.005});
+  CHECK(c.k == 2);
+  CHECK(c.how.rfind("2: ", 0) == 0);
+  CHECK(c.how.find("k = 1: 0.02, k = 2: 0.005") != std::string::npos);
+}

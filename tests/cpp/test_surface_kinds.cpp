@@ -1,5 +1,5 @@
-// fit_onto_surface and SurfaceKinds on a bumpy tube along x (length 3) in three parts: x < 1
-// still, 1 <= x <= 2 stretching along x about x = 1, x > 2 carried along by the stretch. Every
+// fit_onto_surface, SurfaceKinds and SurfaceMisfit on a bumpy tube along x (length 3) in three
+// parts: x < 1 still, 1 <= x <= 2 stretching along x about x = 1, x > 2 carried along. Every
 // frame is the frame-0 mesh with its vertices moved, so its surface is exactly known. The
 // "tracked" positions given as the fits' start follow only half of the stretch, as a matching
 // that flattens it does (docs/method.md, "Kinds over the whole sequence").
@@ -13,6 +13,7 @@
 #include "meshseq/fit/surface_fit.h"
 #include "meshseq/matching/projection.h"
 #include "meshseq/segmentation/surface_kinds.h"
+#include "meshseq/segmentation/surface_misfit.h"
 
 using namespace meshseq;
 
@@ -166,4 +167,51 @@ TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[
   const auto changes = k.changes();
   REQUIRE(changes.size() == 1);
   CHECK(changes[0].cluster == 1);
+}
+
+TEST_CASE("SurfaceMisfit: the segmentation that is the parts leaves the fewest vertices off the surfaces",
+          "[surface][stride]") {
+  // The still part, the part growing by 0.08 a frame and the part it carries, segmented three
+  // ways: as the parts; the growing part called rigid; the two moving parts one rigid cluster.
+  const TriangleMesh m0 = bumpy_tube();
+  std::vector<int> parts, merged;
+  for (const auto& v : m0.V) {
+    parts.push_back(part_of(v));
+    merged.push_back(std::min(part_of(v), 1));
+  }
+  const std::map<int, ClusterKind> right{{0, ClusterKind::static_}, {1, ClusterKind::stretched}, {2, ClusterKind::rigid}};
+  const std::map<int, ClusterKind> rigid{{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
+  const std::map<int, ClusterKind> one{{0, ClusterKind::static_}, {1, ClusterKind::rigid}};
+  SurfaceMisfit misfit({parts, parts, merged}, {right, rigid, one}, m0.V, 0.01, 5);
+  REQUIRE(misfit.frames() == std::vector<int>{1, 2, 3, 4, 5});
+  for (int f : misfit.frames()) {
+    TriangleMesh mf = m0;
+    for (auto& v : mf.V) v = stretched(v, 1.0 + 0.08 * f);
+    misfit.add_frame(mf.V, mf);  // tracked exactly
+  }
+  const std::vector<double> e = misfit.errors();
+  REQUIRE(e.size() == 3);
+  // As the parts: no vertex off, read as one sampled vertex at one frame (the floor).
+  CHECK(e[0] > 0.0);
+  CHECK(e[0] < 1e-3);
+  CHECK(e[1] > 10.0 * e[0]);  // a rigid fit cannot follow the growth
+  CHECK(e[2] > e[1]);         // nor one rigid motion the two moving parts
+  CHECK(e[2] < 1.0);
+}
+
+TEST_CASE("SurfaceMisfit reads a static cluster where it lies, and every segmentation at the same frames",
+          "[surface][stride]") {
+  const TriangleMesh m0 = bumpy_tube(30, 12);
+  std::vector<int> all(m0.V.size(), 7);
+  SurfaceMisfit misfit({all, all}, {{{7, ClusterKind::static_}}, {{7, ClusterKind::rigid}}}, m0.V, 0.01, 40);
+  REQUIRE(misfit.frames().size() == static_cast<std::size_t>(SurfaceKinds::kMaxFrames));
+  CHECK(misfit.frames().back() == 40);
+  for (int f : misfit.frames()) {
+    TriangleMesh mf = m0;
+    for (auto& v : mf.V) v += Eigen::Vector3d(0.0, 0.05 * f, 0.0);  // the whole tube translates
+    misfit.add_frame(mf.V, mf);
+  }
+  const std::vector<double> e = misfit.errors();
+  CHECK(e[0] > 0.5);   // left where it was, most of it is off the moved surface
+  CHECK(e[1] < 1e-3);  // the rigid fit follows it
 }

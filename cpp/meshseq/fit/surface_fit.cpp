@@ -147,9 +147,24 @@ SurfaceFit fit_onto_surface(const std::vector<Eigen::Vector3d>& X, const Motion&
   }
   if (n == 0) return out;
   double sum = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) sum += (cur.Y[k] - cur.near.points[k]).squaredNorm();
+  out.distances.resize(X.size());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out.distances[k] = (cur.Y[k] - cur.near.points[k]).norm();
+    sum += out.distances[k] * out.distances[k];
+  }
   out.mse = sum / static_cast<double>(n);
   return out;
+}
+
+SurfaceFit fit_stretch_onto_surface(const std::vector<Eigen::Vector3d>& X, const Motion& tracked, const Motion& rigid,
+                                    const SurfaceQueries& surface) {
+  SurfaceFit best = fit_onto_surface(X, tracked, surface, MotionKind::stretch);
+  Motion from_rigid = rigid;
+  from_rigid.kind = MotionKind::stretch;
+  from_rigid.a = tracked.a;
+  from_rigid.s = 1.0;
+  SurfaceFit other = fit_onto_surface(X, from_rigid, surface, MotionKind::stretch);
+  return other.mse < best.mse ? other : best;
 }
 
 }  // namespace meshseq

@@ -6,8 +6,8 @@
 //         surface  SurfaceQueries over the target frame's triangles
 //         kind     MotionKind::rigid: y = R (x - c) + c + t; MotionKind::stretch:
 //                  y = R (I + (s-1) a a^T)(x - c) + c + t (c the centroid of X)
-// Output  SurfaceFit: the motion (kind, R, s, a, L, b as Motion holds them) and the mean squared
-//         distance from the moved points to the surface.
+// Output  SurfaceFit: the motion (kind, R, s, a, L, b as Motion holds them), the distance from
+//         each moved point to the surface and their mean square.
 // Method  Levenberg-Marquardt on the point-to-plane distances n_k . (y_k - q_k), q_k the closest
 //         point of the surface to y_k and n_k its triangle's normal, queried again at every
 //         trial step (a step is taken only when it lowers them). The rotation is updated as
@@ -29,10 +29,17 @@ namespace meshseq {
 
 struct SurfaceFit {
   Motion motion;
-  double mse = 0.0;  // mean squared distance to the surface
+  double mse = 0.0;               // mean squared distance to the surface
+  std::vector<double> distances;  // from each moved point to the surface (empty when not finite)
 };
 
 SurfaceFit fit_onto_surface(const std::vector<Eigen::Vector3d>& X, const Motion& start, const SurfaceQueries& surface,
                             MotionKind kind, int iterations = 15);
+
+// The uniaxial stretch onto the surface from two starts, the better kept, so that it never fits
+// worse than the rigid motion it contains: `tracked` (a stretch, e.g. fitted to the tracked
+// positions) and `rigid` (a rigid motion fitted onto the surface) with tracked's axis and s = 1.
+SurfaceFit fit_stretch_onto_surface(const std::vector<Eigen::Vector3d>& X, const Motion& tracked, const Motion& rigid,
+                                    const SurfaceQueries& surface);
 
 }  // namespace meshseq

@@ -103,24 +103,44 @@ StrideChoice stride_without_tries(const StrideGate& gate, std::size_t n) {
                  " over " + std::to_string(gate.longest) + " frames (at least " + num(kSeenShare) + " of it)"};
 }
 
-StrideChoice pick_stride(const StrideGate& gate, const std::vector<int>& ks, const std::vector<double>& errors,
-                         double diag) {
+namespace {
+
+// The smallest of ks whose error is within kStrideErrorRatio of the best, and the errors tried
+// as text (each divided by `unit`).
+int smallest_within(const std::vector<int>& ks, const std::vector<double>& errors, double unit, std::string& tried) {
   if (ks.empty() || ks.size() != errors.size()) throw std::invalid_argument("pick_stride: one error per stride");
   const double best = *std::min_element(errors.begin(), errors.end());
-  StrideChoice c{ks.back(), ""};
+  int k = ks.back();
   for (std::size_t j = 0; j < ks.size(); ++j)
     if (errors[j] <= kStrideErrorRatio * best) {
-      c.k = ks[j];
+      k = ks[j];
       break;
     }
-  const double d2 = diag > 0 ? diag * diag : 1.0;
-  std::string tried;
   for (std::size_t j = 0; j < ks.size(); ++j)
-    tried += (j ? ", k = " : "k = ") + std::to_string(ks[j]) + ": " + num(errors[j] / d2);
+    tried += (j ? ", k = " : "k = ") + std::to_string(ks[j]) + ": " + num(errors[j] / unit);
+  return k;
+}
+
+}  // namespace
+
+StrideChoice pick_stride(const StrideGate& gate, const std::vector<int>& ks, const std::vector<double>& errors,
+                         double diag) {
+  std::string tried;
+  StrideChoice c{smallest_within(ks, errors, diag > 0 ? diag * diag : 1.0, tried), ""};
   c.how = std::to_string(c.k) + ": the steps see " + num(gate.seen) + " of the vertices move by more than t_static, " +
           num(gate.over) + " over " + std::to_string(gate.longest) + " frames (under " + num(kSeenShare) +
           " of it); the smallest stride whose clusters explain the sequence within " + num(kStrideErrorRatio) +
           " x the best (mean squared residual from frame 0, x diagonal^2: " + tried + ")";
+  return c;
+}
+
+StrideChoice pick_registered_stride(const std::vector<int>& ks, const std::vector<double>& shares) {
+  std::string tried;
+  StrideChoice c{smallest_within(ks, shares, 1.0, tried), ""};
+  c.how = std::to_string(c.k) + ": the smallest stride whose clusters explain the frames' own surfaces within " +
+          num(kStrideErrorRatio) +
+          " x the best (share of the vertices their kinds' models leave further than t_transf from the surfaces: " +
+          tried + ")";
   return c;
 }
 

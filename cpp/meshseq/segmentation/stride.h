@@ -83,5 +83,9 @@ StrideChoice stride_without_tries(const StrideGate& gate, std::size_t n);
 // errors in the text.
 StrideChoice pick_stride(const StrideGate& gate, const std::vector<int>& ks, const std::vector<double>& errors,
                          double diag);
+// A registered sequence's stride: every k of strides(n) is segmented (no gate: the tries cost
+// little beside the matching) and the smallest k whose SurfaceMisfit share is within
+// kStrideErrorRatio of the best wins (surface_misfit.h). One stride only: stride_without_tries.
+StrideChoice pick_registered_stride(const std::vector<int>& ks, const std::vector<double>& shares);
 
 }  // namespace meshseq

@@ -13,6 +13,20 @@
 
 namespace meshseq {
 
+std::vector<int> SurfaceKinds::spread_frames(int frames) {
+  std::vector<int> out;
+  const int m = std::min(frames, kMaxFrames);
+  for (int i = 1; i <= m; ++i) out.push_back(static_cast<int>(std::lround(static_cast<double>(i) * frames / m)));
+  return out;
+}
+
+std::vector<int> SurfaceKinds::sample_of(const std::vector<int>& members, std::size_t most) {
+  std::vector<int> out;
+  const std::size_t step = (members.size() + most - 1) / most;
+  for (std::size_t i = 0; i < members.size(); i += step) out.push_back(members[i]);
+  return out;
+}
+
 SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                            const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames)
     : vertices_(X0.size()), t_transf_(t_transf) {
@@ -22,21 +36,13 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
     const auto k = kind_of.find(labels[v]);
     if (k != kind_of.end() && k->second == ClusterKind::rigid) members[labels[v]].push_back(static_cast<int>(v));
   }
-  // Every k-th member in index order: spread over the cluster whether the mesh's vertex order
-  // runs along its surface (as a generated or scanned grid's does) or is shuffled.
   for (const auto& [id, m] : members) {
     Tally& t = tally_[id];
-    const std::size_t step = (m.size() + kMaxPoints - 1) / kMaxPoints;
-    for (std::size_t i = 0; i < m.size(); i += step) {
-      t.sample.push_back(m[i]);
-      t.at_rest.push_back(X0[m[i]]);
-    }
+    t.sample = sample_of(m);
+    for (int v : t.sample) t.at_rest.push_back(X0[v]);
     t.centre = centroid(t.at_rest);
   }
-  // kMaxFrames frames spread evenly, the last one always among them.
-  const int m = std::min(frames, kMaxFrames);
-  if (!tally_.empty())
-    for (int i = 1; i <= m; ++i) frames_.push_back(static_cast<int>(std::lround(static_cast<double>(i) * frames / m)));
+  if (!tally_.empty()) frames_ = spread_frames(frames);
 }
 
 void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
@@ -51,13 +57,7 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
     // The stretch from the tracked positions' stretch, and from the rigid fit on the surface
     // (s = 1, the tracked axis): the better of the two, so that it never fits worse than the
     // rigid motion it contains.
-    const Motion tracked = fit_stretch(S).uncentred(t.centre);
-    SurfaceFit stretch = fit_onto_surface(X, tracked, surface, MotionKind::stretch);
-    Motion from_rigid = rigid.motion;
-    from_rigid.kind = MotionKind::stretch;
-    from_rigid.a = tracked.a;
-    const SurfaceFit other = fit_onto_surface(X, from_rigid, surface, MotionKind::stretch);
-    if (other.mse < stretch.mse) stretch = other;
+    const SurfaceFit stretch = fit_stretch_onto_surface(X, fit_stretch(S).uncentred(t.centre), rigid.motion, surface);
     // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
     const double s = stretch.motion.s;
     double sum = 0.0;

@@ -61,6 +61,14 @@ class SurfaceKinds {
   // roughness is read on 12 pairs).
   static constexpr int kMaxFrames = 12;
 
+  // The frames of 1 .. `frames` a test on the surfaces reads: at most kMaxFrames, spread evenly
+  // and ending at `frames`.
+  static std::vector<int> spread_frames(int frames);
+  // The members of a cluster it fits: every k-th in index order, at most `most`. That spreads
+  // over the cluster whether the mesh's vertex order runs along its surface (as a generated or
+  // scanned grid's does) or is shuffled.
+  static std::vector<int> sample_of(const std::vector<int>& members, std::size_t most = kMaxPoints);
+
   SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames);
   const std::vector<int>& frames() const { return frames_; }

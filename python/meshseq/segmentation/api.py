@@ -216,9 +216,10 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  as input frames. A dynamic mesh's labels hold for every frame; a registered
                  sequence is matched pair by pair as without a stride, each step between kept
                  frames sums its pairs' displacements along the tracks, and every frame is
-                 labelled through the tracking. None: derived for a dynamic mesh (longer steps
-                 when the steps miss motions that the noise hides, segmentation/stride.py), 1
-                 for a registered sequence.
+                 labelled through the tracking. None: derived (longer steps when the steps miss
+                 motions that the noise hides, segmentation/stride.py): for a dynamic mesh on
+                 the residuals from frame 0, for a registered sequence on the frames' own
+                 surfaces.
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
     match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
@@ -363,14 +364,14 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         if stride is not None:
             return run(int(stride))
         first = run(1)
-        if mode != "identity":
-            first.document["parameters"]["derived"]["stride"] = (
-                "1: not derived for a registered sequence (the tracking's drift fills the error "
-                "that chooses it, alike for every stride; docs/method.md)")
-            return first
-        from .stride import choose_stride
+        from .stride import choose_registered_stride, choose_stride
 
-        _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first, diag)
+        if mode == "identity":
+            _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first, diag)
+        else:
+            _, chosen, how = choose_registered_stride(
+                len(src), first.parameters["t_transf"], run, first, V0,
+                lambda only: _surfaces(src, store, len(V0), None, only))
         chosen.document["parameters"]["derived"]["stride"] = how
         return chosen
     finally:

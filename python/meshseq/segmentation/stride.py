@@ -1,4 +1,4 @@
-"""Every k-th frame: the stride of a dynamic mesh whose motions are small against its noise.
+"""Every k-th frame: the stride of a sequence whose motions are small against its noise.
 
 A motion is seen at a step only if it moves points by more than T_static (T_transf between
 parts), and under noise T_static is set by the noise, not by the motion. A long sequence of
@@ -12,11 +12,16 @@ choose_stride runs the segmentations; the C++ core decides, as it does for meshs
 (meshseq._core.stride_gate), every k = 1, 2, 4, ... leaving at least 4 steps is segmented, and
 the smallest k whose clusters explain the sequence from frame 0 within 2 x the best wins
 (meshseq._core.sequence_errors, meshseq._core.pick_stride).
+
+choose_registered_stride does the same for a registered sequence, without the gate (the tries
+cost little beside the matching), its error read on the frames' own surfaces, as the tracked
+positions drift (meshseq._core.SurfaceMisfit, meshseq._core.pick_registered_stride;
+cpp/meshseq/segmentation/surface_misfit.h).
 """
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Iterable
 
 from .. import _core
 
@@ -45,4 +50,26 @@ def choose_stride(src, t_static: float, run: Callable[[int], object], first, dia
     labels = [runs[k].labels[0] for k in ks]
     kinds = [{c: runs[k].cluster(c)["kind"] for c in runs[k].final_clusters} for k in ks]
     k, how = _core.pick_stride(gate, n, ks, _core.sequence_errors(frame_at, n, labels, kinds), diag)
+    return k, runs[k], how
+
+
+def choose_registered_stride(n: int, t_transf: float, run: Callable[[int], object], first, X0,
+                             surfaces: Callable[[list], Iterable]) -> tuple[int, object, str]:
+    """(k, its Segmentation, how k was chosen) for a registered sequence of n frames.
+    t_transf: first's, in input units (one yardstick for every stride); run(k) segments the frames
+    stride_frames(n, k); first: run(1), already done; X0: frame 0's vertices; surfaces(frames)
+    iterates (X, V, F) for each of frames (ascending, of 1 .. n-1): the tracked positions of the
+    frame-0 vertices and the frame's own mesh (the tracking is the same for every stride)."""
+    ks = list(_core.strides(n))
+    if len(ks) == 1:
+        _, how = _core.pick_registered_stride(n, ks, [0.0])
+        return 1, first, how
+    runs = {1: first}
+    runs.update({k: run(k) for k in ks[1:]})
+    labels = [runs[k].labels[0] for k in ks]
+    kinds = [{c: runs[k].cluster(c)["kind"] for c in runs[k].final_clusters} for k in ks]
+    misfit = _core.SurfaceMisfit(labels, kinds, X0, t_transf, n - 1)
+    for X, V, F in surfaces(list(misfit.frames)):
+        misfit.add_frame(X, V, F)
+    k, how = _core.pick_registered_stride(n, ks, misfit.errors())
     return k, runs[k], how
