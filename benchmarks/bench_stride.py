@@ -8,10 +8,14 @@ frame-0 ARI against the truth, the cluster count and the start frames; then peak
   python benchmarks/bench_stride.py            # the sequences of docs/method.md's table, ~30 s
   python benchmarks/bench_stride.py --vertices 40000   # the 300-frame ones at 40k vertices
   python benchmarks/bench_stride.py --registered       # a registered 40-frame tube at strides 1, 2, 4
+  python benchmarks/bench_stride.py --registered --noisy --seeds 0,1   # the noisy 40-frame tubes
 
 --registered: synthetic.unconstrained_tube(frames=40, stretch_rate=0.02, angle_step=2.25 deg),
-clean, matched once (CPD, two workers) and segmented from that matching at each stride; ARI per
-frame over all 40 frames, as docs/method.md gives it (about 40 s).
+clean, matched once (CPD, two workers) and segmented from that matching at each stride and at
+the derived one (the peer runs: every given stride; the derivation's text is printed); ARI per
+frame over all 40 frames, as docs/method.md gives it (about 1 min). --noisy: the 40-frame tubes
+of bench_unconstrained.py (--frames 40) at noise 0.1 % of the diagonal instead, about 3 min a
+seed.
 """
 
 from __future__ import annotations
@@ -45,10 +49,14 @@ def main() -> None:
     ap.add_argument("--noise", type=float, default=0.0005, help="sigma per coordinate, x diagonal (default 0.0005)")
     ap.add_argument("--vertices", type=int, default=None, help="vertices of every sequence (default: as listed)")
     ap.add_argument("--registered", action="store_true", help="a registered sequence at strides 1, 2, 4 instead")
+    ap.add_argument("--noisy", action="store_true", help="with --registered: the noisy 40-frame tubes")
+    ap.add_argument("--seeds", default="0", help="with --registered: seeds, comma-separated (default 0)")
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     if args.registered:
-        registered()
+        for seed in [int(x) for x in args.seeds.split(",")]:
+            registered(seed, args.noisy)
+        print(f"peak memory {peak_rss_mb():.0f} MB")
         return
     for name, kw in SEQUENCES:
         kw = dict(kw, noise=args.noise, **({"vertices": args.vertices} if args.vertices else {}))
@@ -69,28 +77,34 @@ def main() -> None:
     print(f"peak memory {peak_rss_mb():.0f} MB")
 
 
-def registered() -> None:
+def registered(seed: int, noisy: bool) -> None:
     import tempfile
 
+    from bench_unconstrained import tube
     from meshseq.io.frames import FrameSource
     from meshseq.matching.pair import MatchOptions
     from meshseq.matching.sequence import match_sequence
 
-    seq = synthetic.unconstrained_tube(frames=40, stretch_rate=0.02, angle_step=np.radians(2.25), seed=0)
+    if noisy:
+        seq = tube(40, seed, 3000, 0.001)
+    else:
+        seq = synthetic.unconstrained_tube(frames=40, stretch_rate=0.02, angle_step=np.radians(2.25), seed=seed)
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
         match_sequence(FrameSource(seq.frames), MatchOptions(), d)
-        print(f"registered 40-frame tube, {len(seq.frames[0][0])} vertices in frame 0: matched in "
-              f"{time.perf_counter() - t:.1f} s (truth starts {seq.starts})")
-        for k in (1, 2, 4):
+        print(f"registered 40-frame tube{' at noise 0.1 %' if noisy else ''}, seed {seed}, {len(seq.frames[0][0])} "
+              f"vertices in frame 0: matched in {time.perf_counter() - t:.1f} s (truth starts {seq.starts})")
+        for k in (1, 2, 4, None):
             t = time.perf_counter()
             r = meshseq.segment(seq.frames, matching=d, stride=k)
             dt = time.perf_counter() - t
             ari = np.mean([meshseq.adjusted_rand_index(r.labels[f], seq.parts[f]) for f in range(len(seq.frames))])
             starts = sorted(r.cluster(c)["first_frame"] for c in r.final_clusters)
-            print(f"  stride {k}: segmented in {dt:.2f} s, ARI per frame {ari:.3f}, {len(r.final_clusters)} clusters, "
+            label = f"stride {k}" if k else f"derived {r.parameters['stride']}"
+            print(f"  {label}: segmented in {dt:.2f} s, ARI per frame {ari:.3f}, {len(r.final_clusters)} clusters, "
                   f"starts {starts}", flush=True)
-    print(f"peak memory {peak_rss_mb():.0f} MB")
+            if k is None:
+                print(f"    {r.parameters['derived']['stride']}")
 
 
 if __name__ == "__main__":
