@@ -143,8 +143,43 @@ TEST_CASE("A shrinking part is not read as stretched on the surfaces (a collapse
   CHECK(surface_kinds(-0.05).empty());
 }
 
-TEST_CASE("No part moves: nothing is stretched on the surfaces", "[surface]") {
-  CHECK(surface_kinds(0.0).empty());
+TEST_CASE("No part moves: the parts left rigid are static on the surfaces, none stretched", "[surface]") {
+  const auto changes = surface_kinds(0.0);
+  REQUIRE(changes.size() == 2);
+  for (const auto& c : changes) {
+    CHECK(c.to == ClusterKind::static_);
+    CHECK(c.read == "surfaces");
+  }
+}
+
+TEST_CASE("A still end the tracking drags along is static on the surfaces; the parts that move are not",
+          "[surface]") {
+  // The still part cut in two by the steps: its end (0.5 <= x < 1) labelled rigid, its tracked
+  // positions dragged along x by half the step's stretch of its neighbour, as the matching's bias
+  // drags it; the surfaces leave it in place. The growing part and the one it carries stay as
+  // they are (the first found stretched).
+  const TriangleMesh m0 = bumpy_tube();
+  std::vector<int> labels;
+  for (const auto& v : m0.V) labels.push_back(v.x() < 0.5 ? 3 : part_of(v));
+  const std::map<int, ClusterKind> kinds{
+      {3, ClusterKind::static_}, {0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
+  SurfaceKinds k(labels, kinds, m0.V, 0.01, 6);
+  for (int f : k.frames()) {
+    TriangleMesh mf = m0;
+    std::vector<Eigen::Vector3d> tracked(m0.V.size());
+    for (std::size_t v = 0; v < m0.V.size(); ++v) {
+      mf.V[v] = stretched(m0.V[v], 1.0 + 0.08 * f);
+      tracked[v] = stretched(m0.V[v], 1.0 + 0.04 * f);
+      if (labels[v] == 0) tracked[v].x() += 0.01 * f;  // dragged
+    }
+    k.add_frame(tracked, mf);
+  }
+  std::map<int, ClusterKind> changed;
+  for (const auto& c : k.changes()) changed[c.cluster] = c.to;
+  CHECK(changed.size() == 2);
+  CHECK(changed[0] == ClusterKind::static_);
+  CHECK(changed[1] == ClusterKind::stretched);
+  CHECK(changed.count(2) == 0);
 }
 
 TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[surface]") {

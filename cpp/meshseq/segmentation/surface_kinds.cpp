@@ -48,16 +48,27 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
 void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
   if (Xf.size() != vertices_) throw std::invalid_argument("SurfaceKinds: one position per frame-0 vertex");
   if (tally_.empty()) return;
+  ++added_;
   const SurfaceQueries surface(mesh);
   for (auto& [id, t] : tally_) {
     const std::vector<Eigen::Vector3d>& X = t.at_rest;
     FitSums S;  // frame 0 -> the tracked positions, about the sample's centroid
     for (std::size_t k = 0; k < X.size(); ++k) S.add(X[k] - t.centre, Xf[t.sample[k]] - t.centre);
     const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(S).uncentred(t.centre), surface, MotionKind::rigid);
+
     // The stretch from the tracked positions' stretch, and from the rigid fit on the surface
     // (s = 1, the tracked axis): the better of the two, so that it never fits worse than the
     // rigid motion it contains.
     const SurfaceFit stretch = fit_stretch_onto_surface(X, fit_stretch(S).uncentred(t.centre), rigid.motion, surface);
+    // Where the frame-0 vertices lie, against the better of the two fits: still when never 4 x
+    // further.
+    const ClosestPoints near = surface.closest(X, {}, 1);
+    double rest = 0.0;
+    for (std::size_t k = 0; k < X.size(); ++k) rest += (X[k] - near.points[k]).squaredNorm();
+    rest /= static_cast<double>(std::max<std::size_t>(X.size(), 1));
+    const double fitted = std::min(rigid.mse, stretch.mse);
+    if (rest > 4.0 * fitted) t.moves = true;
+    if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);
     // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
     const double s = stretch.motion.s;
     double sum = 0.0;
@@ -78,7 +89,9 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
 std::vector<KindChange> SurfaceKinds::changes() const {
   std::vector<KindChange> out;
   for (const auto& [id, t] : tally_)
-    if (!t.collapsed && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid && t.s > 1.0 && t.moved > t_transf_)
+    if (!t.moves && added_ > 0)
+      out.push_back(KindChange{id, ClusterKind::static_, t.still, "surfaces"});
+    else if (!t.collapsed && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid && t.s > 1.0 && t.moved > t_transf_)
       out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid, "surfaces"});
   return out;
 }

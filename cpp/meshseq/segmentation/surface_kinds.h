@@ -1,5 +1,5 @@
-// SurfaceKinds: a registered sequence's rigid clusters tested once more for a uniform stretch,
-// read on the frames' own surfaces instead of on the tracked positions.
+// SurfaceKinds: a registered sequence's rigid clusters tested once more for stillness and for a
+// uniform stretch, read on the frames' own surfaces instead of on the tracked positions.
 //
 // The tracked positions of a registered sequence follow only part of a stretch (the matching
 // flattens it: the generated tubes' stretched part reaches 1.15-1.25 of its length by the last
@@ -27,6 +27,17 @@
 // Measured (docs/method.md): on the generated tubes the stretched part reads 0.10-0.14 and their
 // rigid parts 0.58 and more; no cluster of the decimated horse, the camel or the gears passes.
 //
+// Before that, the cluster is static when at no frame read does the better of the two fits bring
+// it 4 x closer (in squared distance) to the surface than its frame-0 vertices lie where they
+// are: no motion ever earns its parameters (the same quarter; the better of the two, as a rigid
+// fit of a stretching part may do no better than rest). The matching's bias drags a still
+// part's end along with its moving neighbour, and noise then lets a step cut it off as rigid;
+// its tracked positions move by about 4 x t_transf, but on the surfaces it stays put. Measured:
+// such ends read 1.9 and 2.7 at their worst frame, every cluster that moves 14 or more (the
+// decimated horses, the camel, the gears, the tubes' moving parts). A distance to a surface does
+// not see a slide along it, so a part that only slides along itself (a smooth cylinder turning
+// about its axis) reads static, as its matching cannot see that motion either.
+//
 // Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
 //               X0 (frame-0 positions), t_transf (input units), frames (N - 1: the frames
 //               after frame 0).
@@ -34,8 +45,9 @@
 //               and ending at N - 1; none when no cluster is rigid.
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
 //               start), mesh: frame f's own mesh; for each f of frames(), in order.
-// changes()     the rigid clusters found stretched, with their ratio (stretch over rigid squared
-//               distance, summed over the frames), by id.
+// changes()     the rigid clusters found static (ratio: the largest over the frames of the
+//               distance at rest over the better fit's, squared; at most 4) or stretched (ratio:
+//               stretch over rigid squared distance, summed over the frames), by id.
 // Memory: the samples' indices and a few numbers a cluster; one AABB tree at a time.
 #pragma once
 #include <map>
@@ -83,12 +95,15 @@ class SurfaceKinds {
     double rigid = 0.0, stretch = 0.0;  // mean squared distances, summed over the frames
     double s = 1.0;                     // the stretch furthest from 1 over the frames
     bool collapsed = false;             // at a frame the stretch explains, it shrinks (see above)
+    double still = 0.0;                 // the largest over the frames of rest over rigid (see above)
+    bool moves = false;                 // at a frame a fit is 4 x closer than rest
     double moved = 0.0;                 // there: RMS of (s - 1) |(x - c) . a| over the sample
   };
   std::size_t vertices_;  // frame 0's vertex count
   double t_transf_;
   std::vector<int> frames_;  // see frames()
   std::map<int, Tally> tally_;  // the rigid clusters
+  int added_ = 0;               // frames read
 };
 
 }  // namespace meshseq

@@ -141,7 +141,8 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     seg.apply_kinds(k.changes());
   }
   relax();
-  if (p.merge_limit > 0.0 && p.t_static > 0.0) {
+  auto merge = [&] {
+    if (p.merge_limit <= 0.0 || p.t_static <= 0.0) return;
     SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
                     p.merge_limit);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
@@ -151,7 +152,8 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       seg.apply_merges(m.labels(), merges);
       relax();
     }
-  }
+  };
+  merge();
   {
     SequenceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0);
     positions([&](const std::vector<Eigen::Vector3d>& X) { m.add_frame(X); });
@@ -178,7 +180,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
   }
   // And on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
-  // the tracking's error.
+  // the tracking's error, nor drag a still part along with its neighbour.
   if (registered && surfaces) {
     SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
     if (!k.frames().empty()) {
@@ -188,6 +190,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       if (!changes.empty()) {
         seg.apply_kinds(changes);
         relax();
+        // A cluster found still joins the still clusters beside it, as after SequenceKinds.
+        if (std::any_of(changes.begin(), changes.end(),
+                        [](const KindChange& c) { return c.to == ClusterKind::static_; }))
+          merge();
       }
     }
   }
