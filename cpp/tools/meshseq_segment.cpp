@@ -332,6 +332,22 @@ std::map<int, ClusterKind> final_kinds(const Segmenter& seg) {
   return out;
 }
 
+// A registered sequence's SurfaceMisfit share of each segmentation (frame-0 labels and final
+// kinds), read on the frames it asks for through the tracking of `first` (the same for every
+// stride), with first's t_transf.
+std::vector<double> surface_misfits(FrameCache& frames, const Run& first, const std::vector<std::vector<int>>& labels,
+                                    const std::vector<std::map<int, ClusterKind>>& kinds, const TriangleMesh& f0) {
+  SurfaceMisfit misfit(labels, kinds, f0.V, first.seg->params().t_transf, static_cast<int>(frames.size()) - 1);
+  for (int f : misfit.frames()) {
+    const TriangleMesh m = frames.get(static_cast<std::size_t>(f));
+    const std::vector<int>& t = first.tracks[static_cast<std::size_t>(f)];
+    std::vector<Eigen::Vector3d> X(t.size());
+    for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
+    misfit.add_frame(X, m);
+  }
+  return misfit.errors();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -354,41 +370,16 @@ int main(int argc, char** argv) {
     int k = o.stride ? *o.stride : 1;
     std::string how;
     Run chosen = segment_frames(o, po, frames, stride_frames(n, k), f0, unit);
-    if (!o.stride && matched) {
-      // Every stride segmented, the error read on the frames' own surfaces (SurfaceMisfit).
+    if (!o.stride) {
+      // A dynamic mesh tries longer strides when the gate says so and judges them by their
+      // residuals from frame 0; a registered one always tries them and judges them on the
+      // frames' own surfaces (SurfaceMisfit).
       const std::vector<int> ks = strides(n);
-      if (ks.size() == 1) {
-        how = stride_without_tries({}, n).how;
-      } else {
-        std::vector<Run> runs;
-        runs.push_back(std::move(chosen));
-        for (std::size_t j = 1; j < ks.size(); ++j) runs.push_back(segment_frames(o, po, frames, stride_frames(n, ks[j]), f0, unit));
-        std::vector<std::vector<int>> labels;
-        std::vector<std::map<int, ClusterKind>> kinds;
-        for (const Run& r : runs) {
-          labels.push_back(r.seg->labels());
-          kinds.push_back(final_kinds(*r.seg));
-        }
-        SurfaceMisfit misfit(labels, kinds, f0.V, runs[0].seg->params().t_transf, static_cast<int>(n) - 1);
-        const std::vector<std::vector<int>>& tracks = runs[0].tracks;  // the same for every stride
-        for (int f : misfit.frames()) {
-          const TriangleMesh m = frames.get(static_cast<std::size_t>(f));
-          std::vector<Eigen::Vector3d> X(tracks[f].size());
-          for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[tracks[f][a]];
-          misfit.add_frame(X, m);
-        }
-        const StrideChoice c = pick_registered_stride(ks, misfit.errors());
-        k = c.k;
-        how = c.how;
-        chosen = std::move(runs[std::find(ks.begin(), ks.end(), k) - ks.begin()]);
-      }
-    } else if (!o.stride) {
       const FrameVertices at = [&](std::size_t f) { return f == 0 ? f0.V : frame(frames, f, f0).V; };
-      const StrideGate gate = strides_worth_trying(at, n, chosen.seg->params().t_static);
-      if (!gate.try_strides) {
+      const StrideGate gate = matched ? StrideGate{} : strides_worth_trying(at, n, chosen.seg->params().t_static);
+      if (matched ? ks.size() == 1 : !gate.try_strides) {
         how = stride_without_tries(gate, n).how;
       } else {
-        const std::vector<int> ks = strides(n);
         std::vector<Run> runs;
         runs.push_back(std::move(chosen));
         for (std::size_t j = 1; j < ks.size(); ++j) runs.push_back(segment_frames(o, po, frames, stride_frames(n, ks[j]), f0, unit));
@@ -398,7 +389,8 @@ int main(int argc, char** argv) {
           labels.push_back(r.seg->labels());
           kinds.push_back(final_kinds(*r.seg));
         }
-        const StrideChoice c = pick_stride(gate, ks, sequence_errors(at, n, labels, kinds), diag);
+        const StrideChoice c = matched ? pick_registered_stride(ks, surface_misfits(frames, runs[0], labels, kinds, f0))
+                                       : pick_stride(gate, ks, sequence_errors(at, n, labels, kinds), diag);
         k = c.k;
         how = c.how;
         chosen = std::move(runs[std::find(ks.begin(), ks.end(), k) - ks.begin()]);
