@@ -180,23 +180,25 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
   }
   // And on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
-  // the tracking's error, nor drag a still part along with its neighbour.
-  if (registered && surfaces) {
+  // the tracking's error, nor drag a still part along with its neighbour. Once here, and again
+  // after the splits when one was made: a split can leave a still piece of its parent as the
+  // rigid side (a galloping quadruped's upper leg cut from the piece of body the steps had given
+  // it).
+  auto surface_kinds = [&] {
+    if (!registered || !surfaces) return;
     SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
-    if (!k.frames().empty()) {
-      surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-      tick("kinds on the surfaces");
-      const auto changes = k.changes();
-      if (!changes.empty()) {
-        seg.apply_kinds(changes);
-        relax();
-        // A cluster found still joins the still clusters beside it, as after SequenceKinds.
-        if (std::any_of(changes.begin(), changes.end(),
-                        [](const KindChange& c) { return c.to == ClusterKind::static_; }))
-          merge();
-      }
-    }
-  }
+    if (k.frames().empty()) return;
+    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+    tick("kinds on the surfaces");
+    const auto changes = k.changes();
+    if (changes.empty()) return;
+    seg.apply_kinds(changes);
+    relax();
+    // A cluster found still joins the still clusters beside it, as after SequenceKinds.
+    if (std::any_of(changes.begin(), changes.end(), [](const KindChange& c) { return c.to == ClusterKind::static_; }))
+      merge();
+  };
+  surface_kinds();
 
   std::vector<Split> splits;
   const auto labels0 = seg.labels();
@@ -234,6 +236,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       if (after == before) break;
     }
   }
+  if (!splits.empty()) surface_kinds();
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
