@@ -441,6 +441,23 @@ def test_noisy_unconstrained_sequences_meet_the_issue_with_their_kinds_and_start
     assert np.mean(scores) >= 0.90, scores
 
 
+def test_a_still_end_the_matching_drags_along_is_found_still_on_the_surfaces():
+    """Noisy tube 9 (noise 0.1 % of the diagonal): a step cut an end of the still part off as a
+    rigid cluster (348 of its 884 vertices; ARI 0.848, five clusters). The matching drags that
+    end along (its tracked fit moves it by 2.7 x T_static), but on the frames' own surfaces no
+    motion brings it 4 x closer than where it lies, so it is made static and merged into the
+    still part (SurfaceKinds, docs/method.md, "Static over the sequence"; 0.920 measured)."""
+    seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=9, noise=0.001)
+    result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
+    ari, found = _scored(seq, result)
+    assert len(result.final_clusters) == 4 and ari >= 0.90, (result.final_clusters, ari)
+    assert [c["kind"] for c in found] == seq.kinds
+    still = seq.kinds.index("static")
+    held = np.mean(result.labels[0][seq.parts[0] == still] == found[still]["id"])
+    assert held >= 0.9, held
+    assert any(k["kind"] == "static" and k["read"] == "surfaces" for k in result.document["kinds_over_sequence"])
+
+
 def test_a_tube_carried_along_as_a_whole_keeps_its_still_part_apart():
     """The generated tube (seed 0) carried along by 2.5 % of the diagonal a frame, as a captured
     object on the move: its still part is then a rigid cluster, and one stretch of it and the
