@@ -37,6 +37,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
+  cpp/meshseq/segmentation/cluster_sample.cpp
   cpp/meshseq/segmentation/surface_kinds.cpp
   cpp/meshseq/segmentation/surface_misfit.cpp
   cpp/meshseq/segmentation/sequence_static.cpp

@@ -56,6 +56,7 @@
 #include <Eigen/Dense>
 
 #include "meshseq/mesh.h"
+#include "meshseq/segmentation/cluster_sample.h"
 #include "meshseq/segmentation/cluster_kind.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 
@@ -64,7 +65,7 @@ namespace meshseq {
 class SurfaceKinds {
  public:
   // Points of a cluster fitted at each frame: the fits have at most 9 parameters, and every
-  // k-th vertex in index order spreads over the cluster (see the .cpp). The tubes' stretched
+  // k-th vertex in index order spreads over the cluster (ClusterSample). The tubes' stretched
   // part reads 0.10-0.14 with 100 points, 0.14-0.16 with every vertex (docs/method.md), at a
   // third of the time of 300 points.
   static constexpr std::size_t kMaxPoints = 100;
@@ -76,10 +77,6 @@ class SurfaceKinds {
   // The frames of 1 .. `frames` a test on the surfaces reads: at most kMaxFrames, spread evenly
   // and ending at `frames`.
   static std::vector<int> spread_frames(int frames);
-  // The members of a cluster it fits: every k-th in index order, at most `most`. That spreads
-  // over the cluster whether the mesh's vertex order runs along its surface (as a generated or
-  // scanned grid's does) or is shuffled.
-  static std::vector<int> sample_of(const std::vector<int>& members, std::size_t most = kMaxPoints);
 
   SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
                const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames);
@@ -89,9 +86,7 @@ class SurfaceKinds {
 
  private:
   struct Tally {
-    std::vector<int> sample;            // frame-0 vertices fitted
-    std::vector<Eigen::Vector3d> at_rest;  // their frame-0 positions
-    Eigen::Vector3d centre;             // and the centroid of those
+    ClusterSample sample;               // the points fitted (kMaxPoints at most)
     double rigid = 0.0, stretch = 0.0;  // mean squared distances, summed over the frames
     double s = 1.0;                     // the stretch furthest from 1 over the frames
     bool collapsed = false;             // at a frame the stretch explains, it shrinks (see above)

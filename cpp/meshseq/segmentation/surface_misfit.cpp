@@ -5,11 +5,6 @@
 #include <thread>
 #include <stdexcept>
 
-#include "meshseq/fit/centred_points.h"
-#include "meshseq/fit/fit_sums.h"
-#include "meshseq/fit/horn.h"
-#include "meshseq/fit/stretch_fit.h"
-#include "meshseq/fit/surface_fit.h"
 #include "meshseq/matching/projection.h"
 #include "meshseq/segmentation/surface_kinds.h"
 
@@ -27,13 +22,9 @@ SurfaceMisfit::SurfaceMisfit(const std::vector<std::vector<int>>& labels,
     Tally t;
     t.floor = 0.0;
     for (const auto& [id, m] : members) {
-      Sample c;
       const auto k = kinds[j].find(id);
-      c.kind = k == kinds[j].end() ? ClusterKind::rigid : k->second;
-      c.members = SurfaceKinds::sample_of(m, kMaxPoints);
-      for (int v : c.members) c.at_rest.push_back(X0[v]);
-      c.centre = centroid(c.at_rest);
-      c.weight = static_cast<double>(m.size()) / static_cast<double>(c.members.size());
+      Sample c{k == kinds[j].end() ? ClusterKind::rigid : k->second, ClusterSample(m, X0, kMaxPoints), 1.0};
+      c.weight = static_cast<double>(m.size()) / static_cast<double>(c.points.members.size());
       t.floor = t.floor == 0.0 ? c.weight : std::min(t.floor, c.weight);
       t.clusters.push_back(std::move(c));
     }
@@ -46,21 +37,15 @@ void SurfaceMisfit::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Tria
   const SurfaceQueries surface(mesh);
   // The sampled points of one cluster left further than t_transf.
   auto off_of = [&](const Sample& c) {
-    const std::vector<Eigen::Vector3d>& X = c.at_rest;
     std::vector<double> distances;
     if (c.kind == ClusterKind::static_) {
-      const ClosestPoints near = surface.closest(X, {}, 1);
-      for (std::size_t k = 0; k < X.size(); ++k) distances.push_back((X[k] - near.points[k]).norm());
+      distances = c.points.rest_distances(surface);
     } else {
-      FitSums S;  // frame 0 -> the tracked positions, about the sample's centroid
-      for (std::size_t k = 0; k < X.size(); ++k) S.add(X[k] - c.centre, Xf[c.members[k]] - c.centre);
-      const SurfaceFit rigid = fit_onto_surface(X, fit_rigid(S).uncentred(c.centre), surface, MotionKind::rigid);
-      distances = c.kind == ClusterKind::rigid
-                      ? rigid.distances
-                      : fit_stretch_onto_surface(X, fit_stretch(S).uncentred(c.centre), rigid.motion, surface).distances;
+      const auto fits = c.points.fit_onto(surface, Xf, c.kind == ClusterKind::stretched);
+      distances = c.kind == ClusterKind::rigid ? fits.rigid.distances : fits.stretch.distances;
     }
     // A fit that blew up (no finite distance) leaves every point off.
-    if (distances.empty()) return static_cast<double>(X.size());
+    if (distances.empty()) return static_cast<double>(c.points.at_rest.size());
     return static_cast<double>(std::count_if(distances.begin(), distances.end(), [&](double d) { return d > t_transf_; }));
   };
   // Every cluster of every segmentation is fitted on its own: spread over the cores (the tree's
@@ -82,7 +67,7 @@ void SurfaceMisfit::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Tria
     Tally& t = *work[i].first;
     const Sample& c = *work[i].second;
     t.over += c.weight * off[i];
-    t.total += c.weight * static_cast<double>(c.at_rest.size());
+    t.total += c.weight * static_cast<double>(c.points.at_rest.size());
   }
 }
 

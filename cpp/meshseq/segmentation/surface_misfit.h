@@ -35,6 +35,7 @@
 
 #include "meshseq/mesh.h"
 #include "meshseq/segmentation/cluster_kind.h"
+#include "meshseq/segmentation/cluster_sample.h"
 
 namespace meshseq {
 
@@ -54,10 +55,8 @@ class SurfaceMisfit {
  private:
   struct Sample {
     ClusterKind kind = ClusterKind::rigid;
-    std::vector<int> members;              // frame-0 vertices fitted
-    std::vector<Eigen::Vector3d> at_rest;  // their frame-0 positions
-    Eigen::Vector3d centre;                // and the centroid of those
-    double weight = 1.0;                   // vertices a sampled one stands for
+    ClusterSample points;  // the points read (kMaxPoints at most)
+    double weight = 1.0;   // vertices a sampled one stands for
   };
   struct Tally {
     std::vector<Sample> clusters;
