@@ -218,6 +218,14 @@ void tracked_steps(FrameCache& frames, const std::string& dir, const TriangleMes
   if (!X.empty()) step(made, X, D);
 }
 
+// The positions in mesh m of the frame-0 vertices tracked into it (track: frame-0 vertex ->
+// vertex of m).
+std::vector<Eigen::Vector3d> tracked_positions(const std::vector<int>& track, const TriangleMesh& m) {
+  std::vector<Eigen::Vector3d> X(track.size());
+  for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[track[a]];
+  return X;
+}
+
 std::vector<Eigen::Vector3d> difference(const TriangleMesh& b, const TriangleMesh& a) {
   std::vector<Eigen::Vector3d> d(a.V.size());
   for (std::size_t v = 0; v < d.size(); ++v) d[v] = b.V[v] - a.V[v];
@@ -289,12 +297,7 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
     // each pass (through the tracking when matched; from the cache's binary copies, not parsed
     // again), and the steps for the refit.
     // The positions at kept frame k of the frame-0 vertices tracked into its mesh m.
-    auto tracked = [&](std::size_t k, const TriangleMesh& m) {
-      const std::vector<int>& t = run.tracks[keep[k]];
-      std::vector<Eigen::Vector3d> X(t.size());
-      for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
-      return X;
-    };
+    auto tracked = [&](std::size_t k, const TriangleMesh& m) { return tracked_positions(run.tracks[keep[k]], m); };
     const PositionsPass positions = [&](const PointsUse& use) {
       for (std::size_t k = 1; k < keep.size(); ++k) {
         const TriangleMesh m = mesh_at(k);
@@ -340,10 +343,7 @@ std::vector<double> surface_misfits(FrameCache& frames, const Run& first, const 
   SurfaceMisfit misfit(labels, kinds, f0.V, first.seg->params().t_transf, static_cast<int>(frames.size()) - 1);
   for (int f : misfit.frames()) {
     const TriangleMesh m = frames.get(static_cast<std::size_t>(f));
-    const std::vector<int>& t = first.tracks[static_cast<std::size_t>(f)];
-    std::vector<Eigen::Vector3d> X(t.size());
-    for (std::size_t a = 0; a < X.size(); ++a) X[a] = m.V[t[a]];
-    misfit.add_frame(X, m);
+    misfit.add_frame(tracked_positions(first.tracks[static_cast<std::size_t>(f)], m), m);
   }
   return misfit.errors();
 }

@@ -10,7 +10,9 @@
 //    stretched (Segmenter::apply_kinds).
 //    A registered sequence's rigid clusters get the stretch test twice more after the stretch
 //    merges (2b): on positions averaged within each cluster (SequenceKinds with the adjacency),
-//    then, when `surfaces` is given, on the frames' own surfaces (SurfaceKinds).
+//    then, when `surfaces` is given, on the frames' own surfaces (SurfaceKinds), which also
+//    finds rigid clusters still (those then merge with the still clusters beside them, as in 2);
+//    SurfaceKinds runs once more after the splits (3) when one was made.
 // 1. SequenceRelaxation, p.relax_rounds rounds (one pass over the frames each): boundaries
 //    move to where the motions from frame 0 to every frame put them; for a registered
 //    sequence (registered = true), where the motions of every step put them (its tracked
