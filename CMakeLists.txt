@@ -37,9 +37,11 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/decompose.cpp
   cpp/meshseq/segmentation/boundary_relaxation.cpp
   cpp/meshseq/segmentation/sequence_kinds.cpp
+  cpp/meshseq/segmentation/cluster_poses.cpp
   cpp/meshseq/segmentation/cluster_sample.cpp
   cpp/meshseq/segmentation/surface_kinds.cpp
   cpp/meshseq/segmentation/surface_misfit.cpp
+  cpp/meshseq/segmentation/surface_relaxation.cpp
   cpp/meshseq/segmentation/sequence_static.cpp
   cpp/meshseq/segmentation/sequence_merge.cpp
   cpp/meshseq/segmentation/sequence_dates.cpp

@@ -392,8 +392,8 @@ def _scored(seq, result) -> tuple[float, list[dict]]:
 def test_unconstrained_sequence_with_cpd_against_the_truth():
     """CPD, patches, tracking, segmentation and remapping on generated tubes meshed on their
     own (the first two seeds): ARI >= 0.90 per frame on average, as the issue asks (0.934 and
-    0.930 measured on 2026-12-20; the seeds 0-23 of docs/method.md average 0.9332, lowest
-    0.918), every start frame within one, the part that
+    0.930 measured on 2026-12-20; 0.950 and 0.956 on saved matchings since the boundaries are
+    read on the frames' surfaces, docs/method.md), every start frame within one, the part that
     never moves static, no rigid part stretched, and the stretched part stretched: on seed 0 it
     stayed one rigid cluster (ARI 0.893) until the kinds were read on positions averaged within
     the clusters (docs/method.md, "Registered: the stretch read through the tracking's own
@@ -425,15 +425,20 @@ def test_noisy_unconstrained_sequences_meet_the_issue_with_their_kinds_and_start
     average, as the issue asks, every start frame within one, and every part of its kind. The
     stretched part came out rigid on both (ARI 0.865 and 0.864) until its kind was also read on
     the frames' own surfaces, which the matching's flattening of the stretch does not reach
-    (SurfaceKinds, docs/method.md, "Kinds over the whole sequence": 0.904 and 0.909 now).
-    Without the smoothing the still part came out rigid, its start frame late, and seed 0's ARI
-    was 0.809."""
+    (SurfaceKinds, docs/method.md, "Kinds over the whole sequence": 0.904 and 0.909), and every
+    frame holds 0.90 since the boundaries and every frame's labels are also read there
+    (docs/method.md, "Boundaries on the frames' surfaces": 0.939 and 0.938, every frame 0.93 or
+    more, on saved matchings; the labels had drifted from the joints over the frames, seed 18
+    from 0.880 at frame 0 to 0.847 at frame 9). Without the smoothing the still part came out
+    rigid, its start frame late, and seed 0's ARI was 0.809."""
     scores = []
     for seed in (0, 1):
         seq = synthetic.unconstrained_tube(frames=10, vertices=3000, seed=seed, noise=0.001)
         result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
         assert result.document["matching"]["smoothing"]["iterations"] > 0
         ari, found = _scored(seq, result)
+        per_frame = [meshseq.adjusted_rand_index(result.labels[k], seq.parts[k]) for k in range(len(seq.frames))]
+        assert min(per_frame) >= 0.90, (seed, per_frame)
         scores.append(ari)
         for part, (start, c) in enumerate(zip(seq.starts, found)):
             assert abs(c["first_frame"] - start) <= 1, (seed, part, c)

@@ -20,6 +20,7 @@
 #include "meshseq/output/output_dir.h"
 #include "meshseq/output/palette.h"
 #include "meshseq/report/json_report.h"
+#include "meshseq/segmentation/cluster_poses.h"
 #include "meshseq/segmentation/segmenter.h"
 #include "meshseq/segmentation/stride.h"
 #include "meshseq/segmentation/surface_misfit.h"
@@ -437,6 +438,40 @@ PYBIND11_MODULE(_core, mod) {
       py::arg("vertices"), py::arg("triangles"), py::arg("tracked"), py::arg("labels0"),
       "Labels of a frame's vertices from the frame-0 labels and the tracking (paper 4.6): "
       "(labels, {matched, voted, nearest}).");
+
+  py::class_<ClusterPoses>(mod, "ClusterPoses",
+                           "The final clusters' motions onto a frame's own surface, and where they carry the "
+                           "frame-0 vertices (meshseq/segmentation/cluster_poses.h).")
+      .def(py::init([](const I32& labels, const std::map<int, std::string>& kinds, const F64& X0) {
+             std::map<int, ClusterKind> k;
+             for (const auto& [id, kind] : kinds)
+               k[id] = kind == "static" ? ClusterKind::static_
+                       : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+             return std::make_unique<ClusterPoses>(std::vector<int>(labels.data(), labels.data() + labels.size()), k,
+                                                   to_points(X0, "X0"));
+           }),
+           py::arg("labels"), py::arg("kinds"), py::arg("X0"),
+           "labels: the final cluster of every frame-0 vertex; kinds: cluster id -> 'static' / 'stretched' / "
+           "'rigid'; X0 (n,3): frame 0's vertices.")
+      .def(
+          "track",
+          [](const ClusterPoses& p, const F64& X, const F64& V, const I32& F) {
+            const auto x = to_points(X, "X");
+            const TriangleMesh mesh = to_mesh(V, F);
+            ClusterPoses::Frame f;
+            {
+              py::gil_scoped_release nogil;
+              f = p.at(mesh, x);
+            }
+            py::dict agreement;
+            for (const auto& [id, pose] : f.pose) agreement[py::int_(id)] = pose.agreement;
+            return py::make_tuple(py::array_t<int>(f.track.size(), f.track.data()), agreement);
+          },
+          py::arg("X"), py::arg("V"), py::arg("F"),
+          "X (n,3): the tracked positions at a frame of the frame-0 vertices (vertices of V); V, F: that "
+          "frame's own mesh. Returns (track, agreement): the vertex of the frame each frame-0 vertex's "
+          "cluster carries it to (remap_labels' tracked; the tracked one where the cluster's pose is not "
+          "kept), and by cluster id the share of its posed vertices the tracking labels with it.");
 
   py::class_<Params>(mod, "Params")
       .def(py::init<>())

@@ -35,6 +35,7 @@
 #include "meshseq/io/mesh_io.h"
 #include "meshseq/io/npy.h"
 #include "meshseq/remapping/remap.h"
+#include "meshseq/segmentation/cluster_poses.h"
 #include "meshseq/io/sequence_input.h"
 #include "meshseq/output/output_dir.h"
 #include "meshseq/output/palette.h"
@@ -413,12 +414,16 @@ int main(int argc, char** argv) {
     if (k > 1) report.step_frames = step_frames;
     const std::vector<int> labels = seg.labels();
     const auto palette = cluster_palette(seg.adjacency(), labels);
+    const ClusterPoses poses(labels, final_kinds(seg), f0.V);
 
     std::filesystem::create_directory(out.path("frames"));
     // Every input frame is written; with a stride, the frames between take the same labels.
     for (std::size_t k = 0; k < files.size(); ++k) {
       const TriangleMesh m = k == 0 ? f0 : mesh_at(k);
-      const std::vector<int> lk = matched && k > 0 ? remap_labels(m, tracks[k], labels) : labels;
+      // A registered frame's labels go where each cluster's motion onto its surface carries the
+      // cluster's vertices (ClusterPoses), the tracking giving the fits' starts.
+      const std::vector<int> lk =
+          matched && k > 0 ? remap_labels(m, poses.at(m, tracked_positions(tracks[k], m)).track, labels) : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);
       char name[64];

@@ -8,6 +8,7 @@
 #include "meshseq/segmentation/sequence_dates.h"
 #include "meshseq/segmentation/sequence_kinds.h"
 #include "meshseq/segmentation/surface_kinds.h"
+#include "meshseq/segmentation/surface_relaxation.h"
 #include "meshseq/segmentation/sequence_merge.h"
 #include "meshseq/segmentation/sequence_relaxation.h"
 #include "meshseq/segmentation/sequence_static.h"
@@ -248,6 +249,16 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (std::any_of(changes.begin(), changes.end(), [](const DateChange& c) { return c.traded >= 0; }))
       seg.adopt_labels(d.labels());
     seg.apply_dates(changes);
+  }
+  // The final boundaries where the frames' own surfaces put them (on the frames the kind test
+  // reads there): the steps' relaxation judges by matched displacements, which blur across a
+  // joint. After the dates, which judge the steps' motions on the boundaries the steps drew.
+  if (registered && surfaces && p.relax_rounds > 0) {
+    SurfaceRelaxation r(seg.adjacency(), seg.labels(), kinds_of(seg), X0, 3, min_size);
+    surfaces(SurfaceKinds::spread_frames(seg.steps()),
+             [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { r.add_frame(X, mesh); });
+    tick("boundaries on the surfaces");
+    if (r.end() > 0) seg.adopt_labels(r.labels());
   }
   // The motions of the final clusters, and the reconstruction figure with them, even when
   // nothing changed here: the clusters of the early steps are not the final ones.

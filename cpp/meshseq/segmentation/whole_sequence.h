@@ -28,6 +28,11 @@
 //    most when it gains more than the cheapest merge would lose (of its two sides, the one
 //    that goes on with the motion they shared keeps the cluster: one more pass over the
 //    steps); each is followed by the relaxation again.
+// 3b. SequenceDates: a cluster whose motion parted from its parent's before the step that cut
+//    it is dated from there.
+// 3c. SurfaceRelaxation, a registered sequence with `surfaces` and p.relax_rounds > 0 (one pass
+//    over the frames SurfaceKinds reads): the final boundaries move to where every cluster's
+//    motion onto the frames' own surfaces puts them.
 // 4. The recorded per-step motions are refitted to the final clusters, and frame 0 re-posed
 //    by them (Segmenter::reconstruction_rmse).
 //

@@ -329,21 +329,13 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             labels = [labels0] * len(src)
             counts = [len(V0)] * len(src)
         else:
-            labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
-            bar = Progress("remapping", len(src), progress)
-            for k_, track in enumerate(tracks(store, len(V0))):
-                Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
-                lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
-                labels.append(lab.astype(np.int32))
-                for key in remap:
-                    remap[key] += stats[key]
-                bar.step()
-            bar.close()
-            counts = [len(lab) for lab in labels]
+            # Frame 0's only: the other frames are remapped once the stride is chosen (remapped).
+            labels = [labels0]
+            counts = [int(c) for c in store.doc["vertex_counts"]]
             extra["matching"].update({
                 "options": store.doc["options"], "smoothing": store.doc.get("smoothing"),
                 "pairs": store.doc["pairs"], "warnings": store.warnings,
-                "remapping": remap, "saved": store.path if saved else None})
+                "remapping": None, "saved": store.path if saved else None})
         doc = json.loads(_core.segmentation_json(seg, counts, src.paths or [], diag, ts_derived, tt_derived,
                                                  thresholds, json.dumps(extra), stride=k, step_frames=step_frames))
         kind = "dynamic mesh" if mode == "identity" else "registered sequence"
@@ -360,9 +352,33 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             if splits_derived else None)
         return Segmentation(labels=labels, document=doc, frames=src)
 
+    def remapped(result: Segmentation) -> Segmentation:
+        """result with the labels of every frame: a registered sequence's frame-0 labels carried
+        to each frame's own mesh (paper 4.6), where each cluster's motion onto that frame's
+        surface carries its vertices (ClusterPoses; the tracking gives the fits' starts)."""
+        if len(result.labels) == len(src):
+            return result
+        labels0 = result.labels[0]
+        poses = _core.ClusterPoses(labels0, {c["id"]: c["kind"] for c in result.clusters}, V0)
+        labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
+        bar = Progress("remapping", len(src), progress)
+        for k_, track in enumerate(tracks(store, len(V0))):
+            Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
+            if k_ > 0:
+                track, _ = poses.track(Vk[track], Vk, Fk)
+            lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
+            labels.append(lab.astype(np.int32))
+            for key in remap:
+                remap[key] += stats[key]
+            bar.step()
+        bar.close()
+        result.labels = labels
+        result.document["matching"]["remapping"] = remap
+        return result
+
     try:
         if stride is not None:
-            return run(int(stride))
+            return remapped(run(int(stride)))
         first = run(1)
         from .stride import choose_registered_stride, choose_stride
 
@@ -373,7 +389,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                 len(src), first.parameters["t_transf"], run, first, V0,
                 lambda only: _surfaces(src, store, len(V0), None, only))
         chosen.document["parameters"]["derived"]["stride"] = how
-        return chosen
+        return remapped(chosen)
     finally:
         if tmp is not None:
             tmp.cleanup()

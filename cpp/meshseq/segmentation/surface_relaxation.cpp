@@ -1,0 +1,133 @@
+#include "meshseq/segmentation/surface_relaxation.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "meshseq/matching/projection.h"
+#include "meshseq/segmentation/boundary_relaxation.h"
+
+namespace meshseq {
+
+std::vector<std::vector<int>> clusters_within(const Adjacency& adj, const std::vector<int>& labels, int rings) {
+  const std::size_t n = labels.size();
+  std::vector<std::vector<int>> near(n);
+  for (std::size_t v = 0; v < n; ++v) near[v] = {labels[v]};
+  for (int r = 0; r < rings; ++r) {
+    std::vector<std::vector<int>> next = near;
+    for (std::size_t v = 0; v < n; ++v)
+      for (int u : adj.neighbours(static_cast<int>(v))) next[v].insert(next[v].end(), near[u].begin(), near[u].end());
+    for (auto& s : next) {
+      std::sort(s.begin(), s.end());
+      s.erase(std::unique(s.begin(), s.end()), s.end());
+    }
+    near.swap(next);
+  }
+  return near;
+}
+
+SurfaceRelaxation::SurfaceRelaxation(const Adjacency& adj, const std::vector<int>& labels,
+                                     const std::map<int, ClusterKind>& kind_of, const std::vector<Eigen::Vector3d>& X0,
+                                     int band, std::size_t min_size)
+    : adj_(adj), labels_(labels), X0_(X0), poses_(labels, kind_of, X0), band_(band), min_size_(min_size),
+      slot_(labels.size(), -1) {
+  if (adj.size() != labels.size()) throw std::invalid_argument("SurfaceRelaxation: one label per frame-0 vertex");
+  const auto near = clusters_within(adj, labels, band + kSmoothRings);
+  for (std::size_t v = 0; v < near.size(); ++v) {
+    if (near[v].size() < 2) continue;
+    slot_[v] = static_cast<int>(scored_.size());
+    scored_.push_back(static_cast<int>(v));
+    std::vector<std::pair<int, double>> c;
+    for (int l : near[v]) c.emplace_back(l, 0.0);
+    costs_.push_back(std::move(c));
+  }
+}
+
+void SurfaceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
+  if (Xf.size() != labels_.size()) throw std::invalid_argument("SurfaceRelaxation: one position per frame-0 vertex");
+  if (scored_.empty()) return;
+  const auto frame = poses_.at(mesh, Xf);
+  // Every scored vertex under every cluster near it, in one batch of queries; a vertex near a
+  // cluster whose pose is not kept at this frame is not judged on it.
+  std::vector<char> judged(scored_.size(), 1);
+  std::vector<Eigen::Vector3d> Q;
+  for (std::size_t k = 0; k < scored_.size(); ++k) {
+    for (const auto& [id, cost] : costs_[k]) judged[k] = judged[k] && frame.pose.at(id).kept;
+    if (judged[k])
+      for (const auto& [id, cost] : costs_[k]) Q.push_back(frame.pose.at(id).motion.apply(X0_[scored_[k]]));
+  }
+  const SurfaceQueries surface(mesh);
+  const ClosestPoints near = surface.closest(Q);
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < scored_.size(); ++k) {
+    if (!judged[k]) continue;
+    for (auto& [id, cost] : costs_[k]) {
+      cost += (Q[q] - near.points[q]).squaredNorm();
+      ++q;
+    }
+  }
+}
+
+std::size_t SurfaceRelaxation::end() {
+  const std::size_t n = labels_.size();
+  const auto candidates = clusters_within(adj_, labels_, band_);
+  auto cost = [&](int u, int id) {
+    for (const auto& [l, c] : costs_[slot_[u]])
+      if (l == id) return c;
+    throw std::logic_error("SurfaceRelaxation: a cluster not scored near a vertex");
+  };
+  std::vector<int> next = labels_;
+  std::vector<int> ball, seen(n, -1);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (candidates[v].size() < 2) continue;
+    // The 2-ring of v, each vertex once (every one is scored: within band + 2 of a boundary).
+    ball.assign(1, static_cast<int>(v));
+    seen[v] = static_cast<int>(v);
+    for (std::size_t b = 0, ring_end = 1, ring = 0; ring < static_cast<std::size_t>(kSmoothRings); ++ring) {
+      for (; b < ring_end; ++b)
+        for (int u : adj_.neighbours(ball[b]))
+          if (seen[u] != static_cast<int>(v)) {
+            seen[u] = static_cast<int>(v);
+            ball.push_back(u);
+          }
+      ring_end = ball.size();
+    }
+    auto summed = [&](int id) {
+      double s = 0.0;
+      for (int u : ball) s += cost(u, id);
+      return s;
+    };
+    int best = labels_[v];
+    double best_c = summed(best);
+    for (int id : candidates[v]) {
+      if (id == labels_[v]) continue;
+      const double c = summed(id);
+      if (c < best_c) {
+        best = id;
+        best_c = c;
+      }
+    }
+    next[v] = best;
+  }
+  // The min_cluster rule: a cluster that would end under min_size keeps the vertices it loses.
+  if (min_size_ > 0) {
+    std::map<int, std::size_t> kept;
+    for (std::size_t v = 0; v < n; ++v) ++kept[next[v]];
+    for (std::size_t v = 0; v < n; ++v)
+      if (next[v] != labels_[v] && kept[labels_[v]] < min_size_) next[v] = labels_[v];
+  }
+  std::vector<int> changed;
+  for (std::size_t v = 0; v < n; ++v)
+    if (next[v] != labels_[v]) {
+      changed.push_back(next[v]);
+      changed.push_back(labels_[v]);
+    }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  if (!changed.empty()) reconnect(adj_, next, changed, [](int, const std::vector<int>&) { return true; });
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v) count += next[v] != labels_[v];
+  labels_.swap(next);
+  return count;
+}
+
+}  // namespace meshseq
