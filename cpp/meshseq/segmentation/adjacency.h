@@ -8,6 +8,8 @@
 // neighbours of all of them, so that a surface stays connected across its seams. (It does
 // not list a vertex's own duplicates.)
 // adjacent_label_pairs(adj, labels): every pair (a, b), a < b, of labels that some edge joins.
+// clusters_within(adj, labels, rings): for every vertex, the labels within `rings` edges of it
+// (its own included), ascending.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -40,5 +42,6 @@ class Adjacency {
 };
 
 std::set<std::pair<int, int>> adjacent_label_pairs(const Adjacency& adj, const std::vector<int>& labels);
+std::vector<std::vector<int>> clusters_within(const Adjacency& adj, const std::vector<int>& labels, int rings);
 
 }  // namespace meshseq

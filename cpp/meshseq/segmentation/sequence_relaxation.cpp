@@ -19,22 +19,10 @@ SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> la
 
 // The vertices within band_ rings of a boundary, each with the clusters within band_ rings.
 void SequenceRelaxation::prepare_band() {
-  const std::size_t n = labels_.size();
-  std::vector<std::vector<int>> near(n);
-  for (std::size_t v = 0; v < n; ++v) near[v] = {labels_[v]};
-  for (int r = 0; r < band_; ++r) {
-    std::vector<std::vector<int>> next = near;
-    for (std::size_t v = 0; v < n; ++v)
-      for (int u : adj_.neighbours(static_cast<int>(v))) next[v].insert(next[v].end(), near[u].begin(), near[u].end());
-    for (auto& s : next) {
-      std::sort(s.begin(), s.end());
-      s.erase(std::unique(s.begin(), s.end()), s.end());
-    }
-    near.swap(next);
-  }
+  const std::vector<std::vector<int>> near = clusters_within(adj_, labels_, band_);
   band_vertices_.clear();
   costs_.clear();
-  for (std::size_t v = 0; v < n; ++v) {
+  for (std::size_t v = 0; v < near.size(); ++v) {
     if (near[v].size() < 2) continue;
     band_vertices_.push_back(static_cast<int>(v));
     std::vector<std::pair<int, double>> c;

@@ -8,23 +8,6 @@
 
 namespace meshseq {
 
-std::vector<std::vector<int>> clusters_within(const Adjacency& adj, const std::vector<int>& labels, int rings) {
-  const std::size_t n = labels.size();
-  std::vector<std::vector<int>> near(n);
-  for (std::size_t v = 0; v < n; ++v) near[v] = {labels[v]};
-  for (int r = 0; r < rings; ++r) {
-    std::vector<std::vector<int>> next = near;
-    for (std::size_t v = 0; v < n; ++v)
-      for (int u : adj.neighbours(static_cast<int>(v))) next[v].insert(next[v].end(), near[u].begin(), near[u].end());
-    for (auto& s : next) {
-      std::sort(s.begin(), s.end());
-      s.erase(std::unique(s.begin(), s.end()), s.end());
-    }
-    near.swap(next);
-  }
-  return near;
-}
-
 SurfaceRelaxation::SurfaceRelaxation(const Adjacency& adj, const std::vector<int>& labels,
                                      const std::map<int, ClusterKind>& kind_of, const std::vector<Eigen::Vector3d>& X0,
                                      int band, std::size_t min_size)

@@ -21,7 +21,7 @@
 // share most edges with, and a cluster gives no vertex away when that would leave it under
 // min_size (its vertices stay).
 //
-// Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
+// Construction  adj (frame-0 adjacency, which must outlive the relaxation), labels (final cluster of every frame-0 vertex),
 //               kind_of (cluster id -> kind), X0 (frame-0 positions), band (rings around the
 //               boundaries that may move), min_size (the min_cluster rule, in vertices).
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
@@ -65,8 +65,5 @@ class SurfaceRelaxation {
   std::vector<std::vector<std::pair<int, double>>> costs_;
   std::vector<int> slot_;  // vertex -> index in scored_ (-1: not scored)
 };
-
-// The clusters within `rings` rings of every vertex (its own first, then ascending).
-std::vector<std::vector<int>> clusters_within(const Adjacency& adj, const std::vector<int>& labels, int rings);
 
 }  // namespace meshseq
