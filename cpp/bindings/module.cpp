@@ -419,7 +419,7 @@ PYBIND11_MODULE(_core, mod) {
 
   mod.def(
       "remap_labels",
-      [](const F64& V, const I32& F, const I32& tracked, const I32& labels0) {
+      [](const F64& V, const I32& F, const I32& tracked, const I32& labels0, std::size_t min_piece) {
         const TriangleMesh m = to_mesh(V, F);
         std::vector<int> t(tracked.data(), tracked.data() + tracked.size());
         std::vector<int> l(labels0.data(), labels0.data() + labels0.size());
@@ -427,17 +427,19 @@ PYBIND11_MODULE(_core, mod) {
         std::vector<int> out;
         {
           py::gil_scoped_release nogil;
-          out = remap_labels(m, t, l, &st);
+          out = remap_labels(m, t, l, &st, min_piece);
         }
         py::dict s;
         s["matched"] = st.matched;
         s["voted"] = st.voted;
         s["nearest"] = st.nearest;
+        s["rejoined"] = st.rejoined;
         return py::make_tuple(py::array_t<int>(out.size(), out.data()), s);
       },
-      py::arg("vertices"), py::arg("triangles"), py::arg("tracked"), py::arg("labels0"),
+      py::arg("vertices"), py::arg("triangles"), py::arg("tracked"), py::arg("labels0"), py::arg("min_piece") = 0,
       "Labels of a frame's vertices from the frame-0 labels and the tracking (paper 4.6): "
-      "(labels, {matched, voted, nearest}).");
+      "(labels, {matched, voted, nearest, rejoined}); min_piece > 0: cut-off pieces of a label under it "
+      "rejoin their neighbours (meshseq/remapping/remap.h).");
 
   py::class_<ClusterPoses>(mod, "ClusterPoses",
                            "The final clusters' motions onto a frame's own surface, and where they carry the "

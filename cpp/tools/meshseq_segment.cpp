@@ -423,7 +423,9 @@ int main(int argc, char** argv) {
       // A registered frame's labels go where each cluster's motion onto its surface carries the
       // cluster's vertices (ClusterPoses), the tracking giving the fits' starts.
       const std::vector<int> lk =
-          matched && k > 0 ? remap_labels(m, poses.at(m, tracked_positions(tracks[k], m)).track, labels) : labels;
+          matched && k > 0 ? remap_labels(m, poses.at(m, tracked_positions(tracks[k], m)).track, labels, nullptr,
+                                           seg.params().min_cluster_vertices(m.V.size()))
+                          : labels;
       std::vector<std::array<std::uint8_t, 3>> rgb(lk.size());
       for (std::size_t v = 0; v < lk.size(); ++v) rgb[v] = palette.count(lk[v]) ? palette.at(lk[v]) : cluster_colour(-1);
       char name[64];

@@ -125,6 +125,32 @@ TEST_CASE("Remapping: majority, voting, and a component nothing reached", "[rema
   for (std::size_t v = first; v < m.V.size(); ++v) CHECK(l[v] == 5);
 }
 
+TEST_CASE("Remapping: a speck of a label cut off from its largest piece rejoins its neighbours", "[remap]") {
+  const TriangleMesh m = grid(8);  // 81 vertices; vertex (i, j) is 9 i + j
+  // Every vertex reached by itself: label 0 for i < 4, label 1 for i >= 4, except a speck of
+  // label 1 at (1, 4) inside label 0, and a lone vertex of label 2 at (7, 7) inside label 1.
+  std::vector<int> tracked, labels0;
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j) {
+      tracked.push_back(9 * i + j);
+      labels0.push_back(i < 4 ? 0 : 1);
+    }
+  labels0[9 * 1 + 4] = 1;
+  labels0[9 * 7 + 7] = 2;
+  RemapStats st;
+  const auto kept = remap_labels(m, tracked, labels0, &st);
+  CHECK(kept == labels0);  // min_piece 0: as carried
+  CHECK(st.rejoined == 0);
+  const auto l = remap_labels(m, tracked, labels0, &st, 5);
+  CHECK(l[9 * 1 + 4] == 0);  // the speck: cut off from label 1's largest piece, under 5
+  CHECK(st.rejoined == 1);
+  CHECK(l[9 * 7 + 7] == 2);  // a label's largest piece stays, however small
+  for (std::size_t v = 0; v < l.size(); ++v)
+    if (v != 9 * 1 + 4) CHECK(l[v] == labels0[v]);
+  // A piece at least min_piece stays: the speck at min_piece 1 is not under it.
+  CHECK(remap_labels(m, tracked, labels0, &st, 1) == labels0);
+}
+
 TEST_CASE(".npy round trip, and refusal of another dtype", "[npy]") {
   const auto dir = std::filesystem::temp_directory_path() / ("meshseq_npy_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

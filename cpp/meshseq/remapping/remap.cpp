@@ -6,6 +6,7 @@
 
 #include "meshseq/matching/projection.h"
 #include "meshseq/segmentation/adjacency.h"
+#include "meshseq/segmentation/boundary_relaxation.h"
 
 namespace meshseq {
 
@@ -23,7 +24,7 @@ int majority(std::map<int, int>& counts) {
 }  // namespace
 
 std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>& tracked,
-                              const std::vector<int>& labels0, RemapStats* stats) {
+                              const std::vector<int>& labels0, RemapStats* stats, std::size_t min_piece) {
   if (tracked.size() != labels0.size()) throw std::invalid_argument("remap: tracked and labels differ in length");
   const std::size_t n = frame.V.size();
   RemapStats st;
@@ -88,6 +89,16 @@ std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>&
     const std::vector<int> near = nearest_vertices(labelled_pts, orphans);
     for (std::size_t k = 0; k < orphans.size(); ++k) label[orphan_ids[k]] = labelled_ids[near[k]];
     st.nearest = orphans.size();
+  }
+  // Pieces of a label cut off from its largest piece, under min_piece vertices, that border
+  // another label rejoin the one they share most edges with.
+  if (min_piece > 0) {
+    std::vector<int> ids = label;
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    const std::vector<int> before = label;
+    reconnect(adj, label, ids, [&](int, const std::vector<int>& piece) { return piece.size() < min_piece; });
+    for (std::size_t b = 0; b < n; ++b) st.rejoined += label[b] != before[b];
   }
   if (stats) *stats = st;
   return label;

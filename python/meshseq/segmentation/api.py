@@ -360,13 +360,15 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
             return result
         labels0 = result.labels[0]
         poses = _core.ClusterPoses(labels0, {c["id"]: c["kind"] for c in result.clusters}, V0)
-        labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0}
+        labels, remap = [], {"matched": 0, "voted": 0, "nearest": 0, "rejoined": 0}
         bar = Progress("remapping", len(src), progress)
         for k_, track in enumerate(tracks(store, len(V0))):
             Vk, Fk = (V0, F0) if k_ == 0 else src.mesh(k_)
             if k_ > 0:
                 track, _ = poses.track(Vk[track], Vk, Fk)
-            lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0)
+            # Frame 0 keeps the segmentation's own labels; later frames' specks rejoin (remap.h).
+            min_piece = int(np.ceil(result.parameters["min_cluster"] * len(Vk))) if k_ > 0 else 0
+            lab, stats = _core.remap_labels(Vk, Fk, track.astype(np.int32), labels0, min_piece)
             labels.append(lab.astype(np.int32))
             for key in remap:
                 remap[key] += stats[key]
