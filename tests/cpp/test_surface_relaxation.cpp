@@ -12,31 +12,13 @@
 #include "meshseq/segmentation/cluster_poses.h"
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/surface_relaxation.h"
+#include "meshes.h"
 
 using namespace meshseq;
 
 namespace {
 
-constexpr int kAlong = 60, kAround = 24;  // rings 0.05 apart
-
-TriangleMesh bumpy_tube() {
-  TriangleMesh m;
-  for (int i = 0; i <= kAlong; ++i) {
-    const double x = 3.0 * i / kAlong;
-    for (int j = 0; j < kAround; ++j) {
-      const double t = 2.0 * M_PI * j / kAround;
-      const double r = 0.3 * (1.0 + 0.2 * std::cos(3.0 * t + 1.7 * x) + 0.2 * std::sin(5.3 * x));
-      m.V.emplace_back(x, r * std::cos(t), r * std::sin(t));
-    }
-  }
-  for (int i = 0; i < kAlong; ++i)
-    for (int j = 0; j < kAround; ++j) {
-      const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround, c = a + kAround, d = b + kAround;
-      m.F.push_back({a, b, d});
-      m.F.push_back({a, d, c});
-    }
-  return m;
-}
+constexpr int kAlong = 60, kAround = 24;  // bumpy_tube's (meshes.h): rings 0.05 apart
 
 int part_of(const Eigen::Vector3d& p) { return p.x() < 1.49 ? 0 : 1; }
 
@@ -56,7 +38,7 @@ struct Sequence {
 // The tracked positions leave the turning part's first `lag` rings with the still part.
 Sequence sequence(int lag) {
   Sequence s;
-  s.m0 = bumpy_tube();
+  s.m0 = test::bumpy_tube(kAlong, kAround);
   for (const auto& v : s.m0.V) s.truth.push_back(part_of(v));
   for (int f = 1; f <= 4; ++f) {
     TriangleMesh m = s.m0;

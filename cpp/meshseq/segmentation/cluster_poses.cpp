@@ -1,12 +1,11 @@
 #include "meshseq/segmentation/cluster_poses.h"
 
 #include <algorithm>
-#include <atomic>
 #include <stdexcept>
-#include <thread>
 
 #include "meshseq/fit/fit_sums.h"
 #include "meshseq/matching/projection.h"
+#include "meshseq/parallel.h"
 #include "meshseq/remapping/remap.h"
 
 namespace meshseq {
@@ -39,16 +38,7 @@ ClusterPoses::Frame ClusterPoses::at(const TriangleMesh& mesh, const std::vector
       S.add(c.sample.at_rest[k] - c.sample.centre, Xf[c.sample.members[k]] - c.sample.centre);
     return fit_motion(c.kind, S).uncentred(c.sample.centre);
   };
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < clusters_.size(); i = next++) motion[i] = fit_one(clusters_[i]);
-  };
-  const unsigned threads =
-      static_cast<unsigned>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), clusters_.size()));
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  parallel_for(clusters_.size(), [&](std::size_t i) { motion[i] = fit_one(clusters_[i]); });
 
   Frame out;
   std::map<int, std::size_t> index;

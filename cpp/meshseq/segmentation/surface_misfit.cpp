@@ -1,11 +1,10 @@
 #include "meshseq/segmentation/surface_misfit.h"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
 #include <stdexcept>
 
 #include "meshseq/matching/projection.h"
+#include "meshseq/parallel.h"
 #include "meshseq/segmentation/surface_kinds.h"
 
 namespace meshseq {
@@ -54,15 +53,7 @@ void SurfaceMisfit::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Tria
   for (Tally& t : tally_)
     for (const Sample& c : t.clusters) work.emplace_back(&t, &c);
   std::vector<double> off(work.size(), 0.0);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < work.size(); i = next++) off[i] = off_of(*work[i].second);
-  };
-  const unsigned threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), work.size());
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  parallel_for(work.size(), [&](std::size_t i) { off[i] = off_of(*work[i].second); });
   for (std::size_t i = 0; i < work.size(); ++i) {
     Tally& t = *work[i].first;
     const Sample& c = *work[i].second;
