@@ -40,8 +40,9 @@ namespace meshseq {
 
 class ClusterPoses {
  public:
-  // As SurfaceMisfit's: a cluster's motion is fitted, not only tested, and 300 points keep the
-  // sample's own error under the band's differences.
+  // As SurfaceMisfit's. SurfaceKinds' 100 did worse on the longer and the turned sequences (a
+  // noisy 40-frame tube 0.944 -> 0.804, noisy tubes turned 20 degrees a frame 0.936 / 0.931 ->
+  // 0.898 / 0.915; the 10-frame tubes alike), for a fifth less time (docs/method.md).
   static constexpr std::size_t kMaxPoints = 300;
   // A pose is kept when it puts the majority of the cluster where the tracking puts it.
   static constexpr double kMinAgreement = 0.5;
