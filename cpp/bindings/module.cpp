@@ -105,6 +105,11 @@ py::dict motion_dict(const Motion& m) {
   return d;
 }
 
+// A cluster kind as segmentation.json names it ('static', 'stretched', anything else rigid).
+ClusterKind kind_named(const std::string& kind) {
+  return kind == "static" ? ClusterKind::static_ : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, mod) {
@@ -249,8 +254,7 @@ PYBIND11_MODULE(_core, mod) {
       std::vector<std::map<int, ClusterKind>> K(kinds.size());
       for (std::size_t j = 0; j < kinds.size(); ++j)
         for (const auto& [id, kind] : kinds[j])
-          K[j][id] = kind == "static" ? ClusterKind::static_
-                     : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+          K[j][id] = kind_named(kind);
       return K;
     };
     auto gate_of = [](const py::dict& d) {
@@ -446,9 +450,7 @@ PYBIND11_MODULE(_core, mod) {
                            "frame-0 vertices (meshseq/segmentation/cluster_poses.h).")
       .def(py::init([](const I32& labels, const std::map<int, std::string>& kinds, const F64& X0) {
              std::map<int, ClusterKind> k;
-             for (const auto& [id, kind] : kinds)
-               k[id] = kind == "static" ? ClusterKind::static_
-                       : kind == "stretched" ? ClusterKind::stretched : ClusterKind::rigid;
+             for (const auto& [id, kind] : kinds) k[id] = kind_named(kind);
              return std::make_unique<ClusterPoses>(std::vector<int>(labels.data(), labels.data() + labels.size()), k,
                                                    to_points(X0, "X0"));
            }),

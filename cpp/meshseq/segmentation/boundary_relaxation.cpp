@@ -33,6 +33,17 @@ void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<
   }
 }
 
+std::vector<int> changed_labels(const std::vector<int>& before, const std::vector<int>& after) {
+  std::vector<int> changed;
+  for (std::size_t v = 0; v < after.size(); ++v)
+    if (after[v] != before[v]) {
+      changed.push_back(after[v]);
+      changed.push_back(before[v]);
+    }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  return changed;
+}
 
 std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vector<int>& label,
                              const std::vector<ClusterKind>& kinds, const std::vector<char>& active, double t_static,

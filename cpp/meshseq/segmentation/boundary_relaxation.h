@@ -31,4 +31,7 @@ std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vec
 void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<int>& clusters,
                const std::function<bool(int, const std::vector<int>&)>& allowed);
 
+// The labels, ascending and each once, that a vertex left or took between before and after.
+std::vector<int> changed_labels(const std::vector<int>& before, const std::vector<int>& after);
+
 }  // namespace meshseq

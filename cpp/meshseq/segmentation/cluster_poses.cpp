@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "meshseq/fit/fit_sums.h"
 #include "meshseq/matching/projection.h"
 #include "meshseq/parallel.h"
 #include "meshseq/remapping/remap.h"
@@ -23,8 +22,12 @@ ClusterPoses::ClusterPoses(const std::vector<int>& labels, const std::map<int, C
 }
 
 ClusterPoses::Frame ClusterPoses::at(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Xf) const {
+  return at(mesh, SurfaceQueries(mesh), Xf);
+}
+
+ClusterPoses::Frame ClusterPoses::at(const TriangleMesh& mesh, const SurfaceQueries& surface,
+                                     const std::vector<Eigen::Vector3d>& Xf) const {
   if (Xf.size() != X0_.size()) throw std::invalid_argument("ClusterPoses: one position per frame-0 vertex");
-  const SurfaceQueries surface(mesh);
   std::vector<Motion> motion(clusters_.size());
   auto fit_one = [&](const Cluster& c) {
     if (c.kind == ClusterKind::static_) return Motion{};
@@ -32,11 +35,8 @@ ClusterPoses::Frame ClusterPoses::at(const TriangleMesh& mesh, const std::vector
     const auto fits = c.sample.fit_onto(surface, Xf, stretched);
     const SurfaceFit& f = stretched ? fits.stretch : fits.rigid;
     if (!f.distances.empty()) return f.motion;
-    // Blown up: the fit to the tracked positions, about the sample's centroid.
-    FitSums S;
-    for (std::size_t k = 0; k < c.sample.at_rest.size(); ++k)
-      S.add(c.sample.at_rest[k] - c.sample.centre, Xf[c.sample.members[k]] - c.sample.centre);
-    return fit_motion(c.kind, S).uncentred(c.sample.centre);
+    // Blown up: the fit to the tracked positions.
+    return fit_motion(c.kind, c.sample.tracked_sums(Xf)).uncentred(c.sample.centre);
   };
   parallel_for(clusters_.size(), [&](std::size_t i) { motion[i] = fit_one(clusters_[i]); });
 

@@ -32,6 +32,7 @@
 #include <Eigen/Dense>
 
 #include "meshseq/fit/motion.h"
+#include "meshseq/matching/projection.h"
 #include "meshseq/mesh.h"
 #include "meshseq/segmentation/cluster_kind.h"
 #include "meshseq/segmentation/cluster_sample.h"
@@ -60,7 +61,8 @@ class ClusterPoses {
     std::vector<int> track;
   };
   Frame at(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& Xf) const;
-  const std::vector<int>& labels() const { return labels_; }
+  // The same, with surface the caller's SurfaceQueries of mesh (one tree for its own queries too).
+  Frame at(const TriangleMesh& mesh, const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf) const;
 
  private:
   struct Cluster {

@@ -18,13 +18,18 @@ ClusterSample::ClusterSample(const std::vector<int>& all, const std::vector<Eige
 
 ClusterSample::OnSurface ClusterSample::fit_onto(const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf,
                                                  bool with_stretch) const {
-  FitSums S;  // frame 0 -> the tracked positions, about the sample's centroid
-  for (std::size_t k = 0; k < at_rest.size(); ++k) S.add(at_rest[k] - centre, Xf[members[k]] - centre);
+  const FitSums S = tracked_sums(Xf);
   OnSurface out;
   out.rigid = fit_onto_surface(at_rest, fit_rigid(S).uncentred(centre), surface, MotionKind::rigid);
   if (with_stretch)
     out.stretch = fit_stretch_onto_surface(at_rest, fit_stretch(S).uncentred(centre), out.rigid.motion, surface);
   return out;
+}
+
+FitSums ClusterSample::tracked_sums(const std::vector<Eigen::Vector3d>& Xf) const {
+  FitSums S;
+  for (std::size_t k = 0; k < at_rest.size(); ++k) S.add(at_rest[k] - centre, Xf[members[k]] - centre);
+  return S;
 }
 
 std::vector<double> ClusterSample::rest_distances(const SurfaceQueries& surface) const {

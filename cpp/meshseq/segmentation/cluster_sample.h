@@ -10,6 +10,9 @@
 //               tracked positions; with_stretch, also the uniaxial stretch, started from the
 //               tracked stretch and from that rigid result, the better kept
 //               (fit_stretch_onto_surface). The tracking only gives the starts.
+// tracked_sums(Xf)  the fit sums from the sample's frame-0 points to their tracked positions Xf
+//               (of every frame-0 vertex), both about the sample's centroid: the fits to the
+//               tracked positions, which start those onto the surface.
 // rest_distances(surface)  the distance from each sampled point, left where it is at frame 0,
 //               to the surface.
 #pragma once
@@ -18,6 +21,7 @@
 
 #include <Eigen/Dense>
 
+#include "meshseq/fit/fit_sums.h"
 #include "meshseq/fit/surface_fit.h"
 #include "meshseq/matching/projection.h"
 
@@ -30,6 +34,7 @@ struct ClusterSample {
     SurfaceFit rigid, stretch;  // stretch: only when asked for
   };
   OnSurface fit_onto(const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf, bool with_stretch) const;
+  FitSums tracked_sums(const std::vector<Eigen::Vector3d>& Xf) const;
   std::vector<double> rest_distances(const SurfaceQueries& surface) const;
 
   std::vector<int> members;              // the frame-0 vertices kept

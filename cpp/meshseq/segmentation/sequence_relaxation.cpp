@@ -102,14 +102,7 @@ std::size_t SequenceRelaxation::end_round() {
       }
     }
   }
-  std::vector<int> changed;
-  for (std::size_t v = 0; v < labels_.size(); ++v)
-    if (labels_[v] != before[v]) {
-      changed.push_back(labels_[v]);
-      changed.push_back(before[v]);
-    }
-  std::sort(changed.begin(), changed.end());
-  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  const std::vector<int> changed = changed_labels(before, labels_);
   if (!changed.empty()) reconnect(adj_, labels_, changed, [](int, const std::vector<int>&) { return true; });
   if (!changed.empty()) dissolve_shrunk(before);
   std::size_t count = 0;

@@ -28,7 +28,8 @@ SurfaceRelaxation::SurfaceRelaxation(const Adjacency& adj, const std::vector<int
 void SurfaceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh) {
   if (Xf.size() != labels_.size()) throw std::invalid_argument("SurfaceRelaxation: one position per frame-0 vertex");
   if (scored_.empty()) return;
-  const auto frame = poses_.at(mesh, Xf);
+  const SurfaceQueries surface(mesh);  // one tree for the poses and the costs
+  const auto frame = poses_.at(mesh, surface, Xf);
   // Every scored vertex under every cluster near it, in one batch of queries; a vertex near a
   // cluster whose pose is not kept at this frame is not judged on it.
   std::vector<char> judged(scored_.size(), 1);
@@ -38,7 +39,6 @@ void SurfaceRelaxation::add_frame(const std::vector<Eigen::Vector3d>& Xf, const 
     if (judged[k])
       for (const auto& [id, cost] : costs_[k]) Q.push_back(frame.pose.at(id).motion.apply(X0_[scored_[k]]));
   }
-  const SurfaceQueries surface(mesh);
   const ClosestPoints near = surface.closest(Q);
   std::size_t q = 0;
   for (std::size_t k = 0; k < scored_.size(); ++k) {
@@ -98,14 +98,7 @@ std::size_t SurfaceRelaxation::end() {
     for (std::size_t v = 0; v < n; ++v)
       if (next[v] != labels_[v] && kept[labels_[v]] < min_size_) next[v] = labels_[v];
   }
-  std::vector<int> changed;
-  for (std::size_t v = 0; v < n; ++v)
-    if (next[v] != labels_[v]) {
-      changed.push_back(next[v]);
-      changed.push_back(labels_[v]);
-    }
-  std::sort(changed.begin(), changed.end());
-  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  const std::vector<int> changed = changed_labels(labels_, next);
   if (!changed.empty()) reconnect(adj_, next, changed, [](int, const std::vector<int>&) { return true; });
   std::size_t count = 0;
   for (std::size_t v = 0; v < n; ++v) count += next[v] != labels_[v];
