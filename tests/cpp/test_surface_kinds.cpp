@@ -87,13 +87,10 @@ TEST_CASE("A rigid motion is recovered onto the surface, and the stretch fit kee
 
 namespace {
 // SurfaceKinds over `frames` frames of the tube whose middle part grows by `rate` a frame
-// (shrinks for rate < 0), all three parts labelled as the steps would leave them: the still
-// part static, the other two rigid.
-std::vector<KindChange> surface_kinds(double rate, int frames = 6) {
+// (shrinks for rate < 0), the tube cut into clusters by `labels` of kinds `kinds`.
+std::vector<KindChange> surface_kinds(double rate, const std::vector<int>& labels,
+                                      const std::map<int, ClusterKind>& kinds, int frames = 6, double roughness = 0.0) {
   const TriangleMesh m0 = bumpy_tube();
-  std::vector<int> labels;
-  for (const auto& v : m0.V) labels.push_back(part_of(v));
-  const std::map<int, ClusterKind> kinds{{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
   SurfaceKinds k(labels, kinds, m0.V, 0.01, frames);
   REQUIRE(static_cast<int>(k.frames().size()) == frames);  // under kMaxFrames: every frame
   for (int f : k.frames()) {
@@ -102,11 +99,30 @@ std::vector<KindChange> surface_kinds(double rate, int frames = 6) {
     std::vector<Eigen::Vector3d> tracked(m0.V.size());
     for (std::size_t v = 0; v < m0.V.size(); ++v) {
       mf.V[v] = stretched(m0.V[v], s);
+      // A frame's own roughness (a capture's noise): off the surface by up to `roughness`,
+      // radially, differently at every vertex and frame.
+      const Eigen::Vector3d radial(0.0, mf.V[v].y(), mf.V[v].z());
+      mf.V[v] += roughness * std::sin(12.9898 * static_cast<double>(v) + 78.233 * f) * radial.normalized();
       tracked[v] = stretched(m0.V[v], 1.0 + 0.5 * rate * f);  // half the stretch
     }
     k.add_frame(tracked, mf);
   }
   return k.changes();
+}
+
+// The three parts labelled as the steps would leave them: the still part static, the other two
+// rigid.
+std::vector<KindChange> surface_kinds(double rate, int frames = 6) {
+  std::vector<int> labels;
+  for (const auto& v : bumpy_tube().V) labels.push_back(part_of(v));
+  return surface_kinds(rate, labels, {{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+                       frames);
+}
+
+std::map<int, ClusterKind> by_cluster(const std::vector<KindChange>& changes) {
+  std::map<int, ClusterKind> out;
+  for (const auto& c : changes) out[c.cluster] = c.to;
+  return out;
 }
 }  // namespace
 
@@ -160,6 +176,35 @@ TEST_CASE("A still end the tracking drags along is static on the surfaces; the p
   CHECK(changed[0] == ClusterKind::static_);
   CHECK(changed[1] == ClusterKind::stretched);
   CHECK(changed.count(2) == 0);
+}
+
+TEST_CASE("A still cluster holding a few moving vertices is static on the surfaces", "[surface]") {
+  // The still part's cluster, left rigid, also holds the carried part's last two rings (x >=
+  // 2.95, 48 of its 528 vertices: a neighbour's, as the steps' boundaries leave them before the
+  // relaxation). Those slide 0.48 along the bumpy tube, off its surface by up to 0.1 (10
+  // t_transf), and the two fits take some of that up (the mean squared distance at rest reads
+  // 7.3 x the better fit's); the stillness is read on the typical point (1.4), not on those.
+  // The frames are rough, as a capture is: off the exact surface by up to 0.003.
+  std::vector<int> labels;
+  for (const auto& v : bumpy_tube().V) labels.push_back(v.x() >= 2.95 - 1e-9 ? 0 : part_of(v));
+  auto changed = by_cluster(surface_kinds(
+      0.08, labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, 6, 0.003));
+  CHECK(changed.size() == 2);
+  CHECK(changed[0] == ClusterKind::static_);
+  CHECK(changed[1] == ClusterKind::stretched);
+}
+
+TEST_CASE("Stretched clusters are read on the surfaces too: a still one is static, a carried one rigid", "[surface]") {
+  // As a stretch merge over drifting tracked positions can leave them: the still part and the
+  // carried part stretched. The growing part, stretched, stays so.
+  std::vector<int> labels;
+  for (const auto& v : bumpy_tube().V) labels.push_back(part_of(v));
+  auto changed = by_cluster(surface_kinds(
+      0.08, labels, {{0, ClusterKind::stretched}, {1, ClusterKind::stretched}, {2, ClusterKind::stretched}}));
+  CHECK(changed.size() == 2);
+  CHECK(changed[0] == ClusterKind::static_);
+  CHECK(changed[2] == ClusterKind::rigid);
+  CHECK(changed.count(1) == 0);
 }
 
 TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[surface]") {

@@ -8,6 +8,16 @@
 
 namespace meshseq {
 
+namespace {
+// The median of the squares of d (0 when empty).
+double median_square(std::vector<double> d) {
+  if (d.empty()) return 0.0;
+  const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), mid, d.end());
+  return *mid * *mid;
+}
+}  // namespace
+
 std::vector<int> SurfaceKinds::spread_frames(int frames) {
   std::vector<int> out;
   const int m = std::min(frames, kMaxFrames);
@@ -22,9 +32,9 @@ SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, C
   std::map<int, std::vector<int>> members;
   for (std::size_t v = 0; v < labels.size(); ++v) {
     const auto k = kind_of.find(labels[v]);
-    if (k != kind_of.end() && k->second == ClusterKind::rigid) members[labels[v]].push_back(static_cast<int>(v));
+    if (k != kind_of.end() && k->second != ClusterKind::static_) members[labels[v]].push_back(static_cast<int>(v));
   }
-  for (const auto& [id, m] : members) tally_.emplace(id, Tally{ClusterSample(m, X0, kMaxPoints)});
+  for (const auto& [id, m] : members) tally_.emplace(id, Tally{ClusterSample(m, X0, kMaxPoints), kind_of.at(id)});
   if (!tally_.empty()) frames_ = spread_frames(frames);
 }
 
@@ -37,12 +47,11 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
     const std::vector<Eigen::Vector3d>& X = t.sample.at_rest;
     const Eigen::Vector3d& centre = t.sample.centre;
     const auto [rigid, stretch] = t.sample.fit_onto(surface, Xf, true);
-    // Where the frame-0 vertices lie, against the better of the two fits: still when never 4 x
-    // further.
-    double rest = 0.0;
-    for (double d : t.sample.rest_distances(surface)) rest += d * d;
-    rest /= static_cast<double>(std::max<std::size_t>(X.size(), 1));
-    const double fitted = std::min(rigid.mse, stretch.mse);
+    // Where the frame-0 vertices lie, against the better of the two fits, on the typical point
+    // (the median squared distance): still when never 4 x further.
+    const double rest = median_square(t.sample.rest_distances(surface));
+    const double fitted = std::min(rigid.distances.empty() ? rest : median_square(rigid.distances),
+                                   stretch.distances.empty() ? rest : median_square(stretch.distances));
     if (rest > 4.0 * fitted) t.moves = true;
     if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);
     // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
@@ -64,11 +73,17 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
 
 std::vector<KindChange> SurfaceKinds::changes() const {
   std::vector<KindChange> out;
-  for (const auto& [id, t] : tally_)
-    if (!t.moves && added_ > 0)
+  if (added_ == 0) return out;
+  for (const auto& [id, t] : tally_) {
+    const double ratio = t.rigid > 0.0 ? t.stretch / t.rigid : 1.0;
+    const bool stretched = !t.collapsed && t.rigid > 0.0 && ratio <= 0.25 && t.s > 1.0 && t.moved > t_transf_;
+    if (!t.moves)
       out.push_back(KindChange{id, ClusterKind::static_, t.still, "surfaces"});
-    else if (!t.collapsed && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid && t.s > 1.0 && t.moved > t_transf_)
-      out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid, "surfaces"});
+    else if (stretched && t.was == ClusterKind::rigid)
+      out.push_back(KindChange{id, ClusterKind::stretched, ratio, "surfaces"});
+    else if (t.was == ClusterKind::stretched && ratio > kRigidOnSurfaces)
+      out.push_back(KindChange{id, ClusterKind::rigid, ratio, "surfaces"});
+  }
   return out;
 }
 

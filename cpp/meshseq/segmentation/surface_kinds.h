@@ -1,5 +1,6 @@
-// SurfaceKinds: a registered sequence's rigid clusters tested once more for stillness and for a
-// uniform stretch, read on the frames' own surfaces instead of on the tracked positions.
+// SurfaceKinds: a registered sequence's moving clusters (rigid or stretched) tested once more
+// for stillness and for a uniform stretch, read on the frames' own surfaces instead of on the
+// tracked positions.
 //
 // The tracked positions of a registered sequence follow only part of a stretch (the matching
 // flattens it: the generated tubes' stretched part reaches 1.15-1.25 of its length by the last
@@ -26,11 +27,19 @@
 //     a distance to a surface does not see a slide along it.
 // Measured (docs/method.md): on the generated tubes the stretched part reads 0.10-0.14 and their
 // rigid parts 0.58 and more; no cluster of the decimated horse, the camel or the gears passes.
+// A stretched cluster (the steps' or a stretch merge's verdict on the tracked positions) becomes
+// rigid when that ratio is over kRigidOnSurfaces, and stays stretched otherwise: rigid parts that
+// the stretch merges had joined read 0.63 and 0.87 on the surfaces, every stretched part measured
+// 0.03-0.31 (a slice of one up to 0.27), so a limit between the two, not the quarter, which
+// would flip slices near it back and forth.
 //
 // Before that, the cluster is static when at no frame read does the better of the two fits bring
-// it 4 x closer (in squared distance) to the surface than its frame-0 vertices lie where they
-// are: no motion ever earns its parameters (the same quarter; the better of the two, as a rigid
-// fit of a stretching part may do no better than rest). The matching's bias drags a still
+// its typical point 4 x closer (the median squared distance) to the surface than its frame-0
+// vertices lie where they are: no motion ever earns its parameters (the same quarter; the better
+// of the two, as a rigid fit of a stretching part may do no better than rest). The median, as a
+// cluster's boundary still holds some of its neighbour's vertices (the relaxation comes later),
+// and the fits take up part of their motion: on a noisy 40-frame tube the still part's cluster
+// read a mean 4.4 x closer at its worst frame, from one sampled point 16 x the noise off. The matching's bias drags a still
 // part's end along with its moving neighbour, and noise then lets a step cut it off as rigid;
 // its tracked positions move by about 4 x t_transf, but on the surfaces it stays put. Measured:
 // such ends read 1.9 and 2.7 at their worst frame, every cluster that moves 14 or more (the
@@ -42,12 +51,13 @@
 //               X0 (frame-0 positions), t_transf (input units), frames (N - 1: the frames
 //               after frame 0).
 // frames()      the frames f (of 1 .. N-1, ascending) to fit: at most kMaxFrames, spread evenly
-//               and ending at N - 1; none when no cluster is rigid.
+//               and ending at N - 1; none when every cluster is static.
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
 //               start), mesh: frame f's own mesh; for each f of frames(), in order.
-// changes()     the rigid clusters found static (ratio: the largest over the frames of the
-//               distance at rest over the better fit's, squared; at most 4) or stretched (ratio:
-//               stretch over rigid squared distance, summed over the frames), by id.
+// changes()     the clusters found static (ratio: the largest over the frames of the median
+//               squared distance at rest over the better fit's; at most 4), the rigid ones found
+//               stretched and the stretched ones found rigid (ratio: stretch over rigid squared
+//               distance, summed over the frames), by id.
 // Memory: the samples' indices and a few numbers a cluster; one AABB tree at a time.
 #pragma once
 #include <map>
@@ -73,6 +83,9 @@ class SurfaceKinds {
   // frame (the ratio is a sum over frames; a sample of them estimates it, as the matching's
   // roughness is read on 12 pairs).
   static constexpr int kMaxFrames = 12;
+  // Stretch over rigid squared distance to the surfaces over which a stretched cluster is rigid
+  // (see above).
+  static constexpr double kRigidOnSurfaces = 0.5;
 
   // The frames of 1 .. `frames` a test on the surfaces reads: at most kMaxFrames, spread evenly
   // and ending at `frames`.
@@ -87,6 +100,7 @@ class SurfaceKinds {
  private:
   struct Tally {
     ClusterSample sample;               // the points fitted (kMaxPoints at most)
+    ClusterKind was;                    // its kind before the test
     double rigid = 0.0, stretch = 0.0;  // mean squared distances, summed over the frames
     double s = 1.0;                     // the stretch furthest from 1 over the frames
     bool collapsed = false;             // at a frame the stretch explains, it shrinks (see above)
@@ -97,7 +111,7 @@ class SurfaceKinds {
   std::size_t vertices_;  // frame 0's vertex count
   double t_transf_;
   std::vector<int> frames_;  // see frames()
-  std::map<int, Tally> tally_;  // the rigid clusters
+  std::map<int, Tally> tally_;  // the rigid and stretched clusters
   int added_ = 0;               // frames read
 };
 

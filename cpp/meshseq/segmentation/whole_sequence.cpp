@@ -155,6 +155,31 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
   };
   merge();
+  // Kinds on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
+  // the tracking's error, nor drag a still part along with its neighbour. still_only: only the
+  // clusters found still change.
+  auto surface_kinds = [&](bool still_only) {
+    if (!registered || !surfaces) return;
+    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
+    if (k.frames().empty()) return;
+    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+    tick("kinds on the surfaces");
+    auto changes = k.changes();
+    if (still_only)
+      changes.erase(std::remove_if(changes.begin(), changes.end(),
+                                   [](const KindChange& c) { return c.to != ClusterKind::static_; }),
+                    changes.end());
+    if (changes.empty()) return;
+    seg.apply_kinds(changes);
+    relax();
+    // A cluster found still joins the still clusters beside it, as after SequenceKinds.
+    if (std::any_of(changes.begin(), changes.end(), [](const KindChange& c) { return c.to == ClusterKind::static_; }))
+      merge();
+  };
+  // The still clusters first, before the stretch merges: a still part whose tracked positions
+  // drift passes their tests together with the stretching part beside it (over 40 frames the
+  // drift is a slow stretch of its own), and the union would be a stretched cluster.
+  surface_kinds(true);
   {
     SequenceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0);
     positions([&](const std::vector<Eigen::Vector3d>& X) { m.add_frame(X); });
@@ -180,26 +205,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       relax();
     }
   }
-  // And on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
-  // the tracking's error, nor drag a still part along with its neighbour. Once here, and again
-  // after the splits when one was made: a split can leave a still piece of its parent as the
-  // rigid side (a galloping quadruped's upper leg cut from the piece of body the steps had given
-  // it).
-  auto surface_kinds = [&] {
-    if (!registered || !surfaces) return;
-    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
-    if (k.frames().empty()) return;
-    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-    tick("kinds on the surfaces");
-    const auto changes = k.changes();
-    if (changes.empty()) return;
-    seg.apply_kinds(changes);
-    relax();
-    // A cluster found still joins the still clusters beside it, as after SequenceKinds.
-    if (std::any_of(changes.begin(), changes.end(), [](const KindChange& c) { return c.to == ClusterKind::static_; }))
-      merge();
-  };
-  surface_kinds();
+  // Every kind once more after the merges, and again after the splits when one was made: a
+  // split can leave a still piece of its parent as the rigid side (a galloping quadruped's upper
+  // leg cut from the piece of body the steps had given it).
+  surface_kinds(false);
 
   std::vector<Split> splits;
   const auto labels0 = seg.labels();
@@ -237,7 +246,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       if (after == before) break;
     }
   }
-  if (!splits.empty()) surface_kinds();
+  if (!splits.empty()) surface_kinds(false);
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
