@@ -89,9 +89,10 @@ namespace {
 // SurfaceKinds over `frames` frames of the tube whose middle part grows by `rate` a frame
 // (shrinks for rate < 0), the tube cut into clusters by `labels` of kinds `kinds`.
 std::vector<KindChange> surface_kinds(double rate, const std::vector<int>& labels,
-                                      const std::map<int, ClusterKind>& kinds, int frames = 6, double roughness = 0.0) {
+                                      const std::map<int, ClusterKind>& kinds, int frames = 6, double roughness = 0.0,
+                                      bool still_only = false) {
   const TriangleMesh m0 = bumpy_tube();
-  SurfaceKinds k(labels, kinds, m0.V, 0.01, frames);
+  SurfaceKinds k(labels, kinds, m0.V, 0.01, frames, still_only);
   REQUIRE(static_cast<int>(k.frames().size()) == frames);  // under kMaxFrames: every frame
   for (int f : k.frames()) {
     const double s = 1.0 + rate * f;
@@ -205,6 +206,18 @@ TEST_CASE("Stretched clusters are read on the surfaces too: a still one is stati
   CHECK(changed[0] == ClusterKind::static_);
   CHECK(changed[2] == ClusterKind::rigid);
   CHECK(changed.count(1) == 0);
+}
+
+TEST_CASE("The stillness test alone finds the still cluster static and changes nothing else", "[surface]") {
+  std::vector<int> labels;
+  for (const auto& v : bumpy_tube().V) labels.push_back(part_of(v));
+  const std::map<int, ClusterKind> rigid{{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}};
+  auto alone = by_cluster(surface_kinds(0.08, labels, rigid, 6, 0.0, true));
+  CHECK(alone.size() == 1);
+  CHECK(alone[0] == ClusterKind::static_);
+  auto all = by_cluster(surface_kinds(0.08, labels, rigid));  // the growing part stretched as well
+  CHECK(all.size() == 2);
+  CHECK(all[1] == ClusterKind::stretched);
 }
 
 TEST_CASE("SurfaceKinds fits at most kMaxFrames frames, the last among them", "[surface]") {

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "meshseq/fit/stretch_fit.h"
+#include "meshseq/fit/surface_fit.h"
 #include "meshseq/matching/projection.h"
+#include "meshseq/parallel.h"
 
 namespace meshseq {
 
@@ -26,8 +29,8 @@ std::vector<int> SurfaceKinds::spread_frames(int frames) {
 }
 
 SurfaceKinds::SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
-                           const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames)
-    : vertices_(X0.size()), t_transf_(t_transf) {
+                           const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames, bool still_only)
+    : vertices_(X0.size()), t_transf_(t_transf), still_only_(still_only) {
   if (labels.size() != X0.size()) throw std::invalid_argument("SurfaceKinds: one label per frame-0 vertex");
   std::map<int, std::vector<int>> members;
   for (std::size_t v = 0; v < labels.size(); ++v) {
@@ -43,31 +46,42 @@ void SurfaceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf, const Trian
   if (tally_.empty()) return;
   ++added_;
   const SurfaceQueries surface(mesh);
-  for (auto& [id, t] : tally_) {
-    const std::vector<Eigen::Vector3d>& X = t.sample.at_rest;
-    const Eigen::Vector3d& centre = t.sample.centre;
-    const auto [rigid, stretch] = t.sample.fit_onto(surface, Xf, true);
-    // Where the frame-0 vertices lie, against the better of the two fits, on the typical point
-    // (the median squared distance): still when never 4 x further.
-    const double rest = median_square(t.sample.rest_distances(surface));
-    const double fitted = std::min(rigid.distances.empty() ? rest : median_square(rigid.distances),
-                                   stretch.distances.empty() ? rest : median_square(stretch.distances));
-    if (rest > 4.0 * fitted) t.moves = true;
-    if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);
-    // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
-    const double s = stretch.motion.s;
-    double sum = 0.0;
-    for (const auto& x : X) sum += std::pow((s - 1.0) * (x - centre).dot(stretch.motion.a), 2);
-    const double moved = std::sqrt(sum / static_cast<double>(X.size()));
-    // A frame the stretch explains by shrinking the cluster, by more than t_transf, is a
-    // collapse onto the surface.
-    if (stretch.mse <= 0.25 * rigid.mse && s < 1.0 && moved > t_transf_) t.collapsed = true;
-    t.rigid += rigid.mse;
-    t.stretch += stretch.mse;
-    if (std::abs(s - 1.0) > std::abs(t.s - 1.0)) {
-      t.s = s;
-      t.moved = moved;
-    }
+  std::vector<Tally*> work;
+  for (auto& [id, t] : tally_)
+    if (!(still_only_ && t.moves)) work.push_back(&t);  // a cluster seen moving once moves
+  parallel_for(work.size(), [&](std::size_t i) { add(*work[i], surface, Xf); });
+}
+
+void SurfaceKinds::add(Tally& t, const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf) const {
+  const std::vector<Eigen::Vector3d>& X = t.sample.at_rest;
+  const Eigen::Vector3d& centre = t.sample.centre;
+  const SurfaceFit rigid = t.sample.fit_onto(surface, Xf, false).rigid;
+  // Where the frame-0 vertices lie, against the better of the two fits, on the typical point
+  // (the median squared distance): still when never 4 x further.
+  const double rest = median_square(t.sample.rest_distances(surface));
+  const double by_rigid = rigid.distances.empty() ? rest : median_square(rigid.distances);
+  if (still_only_ && rest > 4.0 * by_rigid) {  // moves: the stretch could only fit closer
+    t.moves = true;
+    return;
+  }
+  const SurfaceFit stretch =
+      fit_stretch_onto_surface(X, fit_stretch(t.sample.tracked_sums(Xf)).uncentred(centre), rigid.motion, surface);
+  const double fitted = std::min(by_rigid, stretch.distances.empty() ? rest : median_square(stretch.distances));
+  if (rest > 4.0 * fitted) t.moves = true;
+  if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);
+  // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
+  const double s = stretch.motion.s;
+  double sum = 0.0;
+  for (const auto& x : X) sum += std::pow((s - 1.0) * (x - centre).dot(stretch.motion.a), 2);
+  const double moved = std::sqrt(sum / static_cast<double>(X.size()));
+  // A frame the stretch explains by shrinking the cluster, by more than t_transf, is a
+  // collapse onto the surface.
+  if (stretch.mse <= 0.25 * rigid.mse && s < 1.0 && moved > t_transf_) t.collapsed = true;
+  t.rigid += rigid.mse;
+  t.stretch += stretch.mse;
+  if (std::abs(s - 1.0) > std::abs(t.s - 1.0)) {
+    t.s = s;
+    t.moved = moved;
   }
 }
 
@@ -79,6 +93,8 @@ std::vector<KindChange> SurfaceKinds::changes() const {
     const bool stretched = !t.collapsed && t.rigid > 0.0 && ratio <= 0.25 && t.s > 1.0 && t.moved > t_transf_;
     if (!t.moves)
       out.push_back(KindChange{id, ClusterKind::static_, t.still, "surfaces"});
+    else if (still_only_)
+      continue;
     else if (stretched && t.was == ClusterKind::rigid)
       out.push_back(KindChange{id, ClusterKind::stretched, ratio, "surfaces"});
     else if (t.was == ClusterKind::stretched && ratio > kRigidOnSurfaces)

@@ -49,7 +49,9 @@
 //
 // Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
 //               X0 (frame-0 positions), t_transf (input units), frames (N - 1: the frames
-//               after frame 0).
+//               after frame 0), still_only: the stillness test alone (changes() gives only the
+//               clusters found static; a cluster is no longer fitted once seen moving, and its
+//               stretch not fitted when its rigid fit already shows it moving).
 // frames()      the frames f (of 1 .. N-1, ascending) to fit: at most kMaxFrames, spread evenly
 //               and ending at N - 1; none when every cluster is static.
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices (the fits'
@@ -72,6 +74,8 @@
 
 namespace meshseq {
 
+class SurfaceQueries;
+
 class SurfaceKinds {
  public:
   // Points of a cluster fitted at each frame: the fits have at most 9 parameters, and every
@@ -92,7 +96,7 @@ class SurfaceKinds {
   static std::vector<int> spread_frames(int frames);
 
   SurfaceKinds(const std::vector<int>& labels, const std::map<int, ClusterKind>& kind_of,
-               const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames);
+               const std::vector<Eigen::Vector3d>& X0, double t_transf, int frames, bool still_only = false);
   const std::vector<int>& frames() const { return frames_; }
   void add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh);
   std::vector<KindChange> changes() const;
@@ -108,8 +112,12 @@ class SurfaceKinds {
     bool moves = false;                 // at a frame a fit is 4 x closer than rest
     double moved = 0.0;                 // there: RMS of (s - 1) |(x - c) . a| over the sample
   };
+  // One cluster at one frame (the clusters of a frame are fitted in parallel).
+  void add(Tally& t, const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf) const;
+
   std::size_t vertices_;  // frame 0's vertex count
   double t_transf_;
+  bool still_only_;
   std::vector<int> frames_;  // see frames()
   std::map<int, Tally> tally_;  // the rigid and stretched clusters
   int added_ = 0;               // frames read

@@ -160,15 +160,11 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // clusters found still change.
   auto surface_kinds = [&](bool still_only) {
     if (!registered || !surfaces) return;
-    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps());
+    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps(), still_only);
     if (k.frames().empty()) return;
     surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
     tick("kinds on the surfaces");
-    auto changes = k.changes();
-    if (still_only)
-      changes.erase(std::remove_if(changes.begin(), changes.end(),
-                                   [](const KindChange& c) { return c.to != ClusterKind::static_; }),
-                    changes.end());
+    const auto changes = k.changes();
     if (changes.empty()) return;
     seg.apply_kinds(changes);
     relax();
