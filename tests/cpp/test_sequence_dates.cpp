@@ -251,3 +251,67 @@ TEST_CASE("A child between its parent and the rest is dated against the rest", "
   CHECK(changes[0].to == 3);
   CHECK(changes[0].traded == -1);
 }
+
+namespace {
+// The strip's steps with no common motion: D = extra(v, step) only.
+template <class Extra>
+void feed_still(SequenceDates& d, const TriangleMesh& m, int steps, Extra extra) {
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < steps; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size());
+    for (std::size_t v = 0; v < X.size(); ++v) D[v] = extra(v, step);
+    d.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+}
+
+// The strip in two: x <= 4 still from start to end, x > 4 turning away (r = 3) from step
+// `moves`. The steps left the moving side with the cluster of frame 0 (`root`, rigid) and cut
+// the still side off at step `cut` as cluster 1 (static, its parent `root`).
+SequenceDates still_cut(const TriangleMesh& m, int moves, int cut, bool root_final, std::vector<int>& labels) {
+  labels.assign(m.V.size(), 0);
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 1 : root_final ? 0 : 2;
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::static_}, {2, ClusterKind::rigid}},
+                  {{0, 0}, {1, cut}, {2, cut}}, {{0, -1}, {1, 0}, {2, 0}}, kError, 1.0, 0);
+  feed_still(d, m, 6, [&](std::size_t v, int step) {
+    return Eigen::Vector3d(0, 0, m.V[v].x() > 4 && step >= moves ? 3.0 * kError * std::sqrt(2.0) : 0.0);
+  });
+  return d;
+}
+}  // namespace
+
+TEST_CASE("A still part cut from the moving cluster of frame 0 it moved with takes its place", "[dates]") {
+  // At frame 0 nothing moves: the side that went on as it was is the still one. The two trade
+  // vertices and kinds; the moving side keeps the cut's step (it moved from there).
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels;
+  SequenceDates d = still_cut(m, 2, 2, true, labels);
+  const auto trades = d.still_roots();
+  REQUIRE(trades.size() == 1);
+  CHECK(trades[0] == std::make_pair(1, 0));
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(d.labels()[v] == (m.V[v].x() <= 4 ? 0 : 1));
+  CHECK(d.dates().empty());
+}
+
+TEST_CASE("A still part cut from a cluster of frame 0 that moved before the cut keeps its own id", "[dates]") {
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels;
+  SequenceDates d = still_cut(m, 0, 2, true, labels);  // the root moved from step 0
+  CHECK(d.still_roots().empty());
+  CHECK(d.labels() == labels);
+}
+
+TEST_CASE("A still part cut from a cluster of frame 0 that is gone is dated from step 0", "[dates]") {
+  // The steps cut both sides off the cluster of frame 0, which kept no vertex.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels;
+  SequenceDates d = still_cut(m, 2, 2, false, labels);
+  CHECK(d.still_roots().empty());
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].from == 2);
+  CHECK(changes[0].to == 0);
+  CHECK(d.labels() == labels);
+}

@@ -18,6 +18,8 @@ SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std:
       limit_(limit),
       pause_steps_(pause_steps) {
   if (!(error > 0.0)) throw std::invalid_argument("SequenceDates: the step error must be > 0");
+  for (const auto& [id, parent] : parent_of)
+    if (parent < 0) root_ids_.insert(id);
   for (int id : labels_) {
     if (clusters_.count(id)) continue;
     const auto k = kind_of.find(id);
@@ -117,8 +119,32 @@ std::pair<int, double> SequenceDates::date_back(const Cluster& c, const std::vec
   return {to, least};
 }
 
+std::vector<std::pair<int, int>> SequenceDates::still_roots() {
+  std::vector<std::pair<int, int>> out;
+  for (auto& [id, c] : clusters_) {
+    if (c.kind != ClusterKind::static_ || c.first <= 0 || c.parent < 0) continue;
+    const auto p = clusters_.find(c.parent);
+    if (p == clusters_.end()) {  // the root is gone: the still side is what is left of it
+      if (root_ids_.count(c.parent) == 0) continue;
+      still_dates_.push_back(DateChange{id, c.first, 0, 0.0});
+      c.first = 0;
+      continue;
+    }
+    if (p->first == id || p->second.parent >= 0 || p->second.kind == ClusterKind::static_) continue;
+    // The root moved as the still side did (within the limit) at every step before the cut.
+    bool alike = true;
+    for (int j = 0; j < c.first && j < static_cast<int>(c.steps.size()) && alike; ++j)
+      alike = !(ratio(p->second, c, static_cast<std::size_t>(j)) > limit_);
+    if (!alike) continue;
+    trade(id, c.parent);
+    std::swap(c.kind, p->second.kind);
+    out.emplace_back(id, c.parent);
+  }
+  return out;
+}
+
 std::vector<DateChange> SequenceDates::dates() {
-  std::vector<DateChange> out;
+  std::vector<DateChange> out = still_dates_;
   for (auto& [id, c] : clusters_) {  // by id: parents first
     // Against its parent when that is final and borders it; else against every final cluster
     // that borders it (it parted from all of them).

@@ -42,6 +42,16 @@
 //               -1), error (input units, > 0), limit, pause_steps (see above).
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
+// still_roots() before dates(): a still cluster (final kind static) cut at step j >= 1 from
+//               the cluster of frame 0 (no parent), which moves, where the two moved alike (r
+//               within the limit) at every step before j: at frame 0 nothing moves, and the still
+//               side is the one that went on as it was; the side that changed is the moving one.
+//               The two trade vertices and kinds (the root is then the still part, from step 0;
+//               the moving side carries the cut's step and is dated as any child). Returns the
+//               trades, {cluster, root} (the cluster now moving, the root still), by id. A
+//               still cluster cut so from a root that is not final (its vertices all went to
+//               the clusters cut from it) is what is left of it: it is dated from step 0
+//               (reported by dates()).
 // dates()       the changes, by cluster id: {cluster, from, to, ratio, traded}, ratio the
 //               smallest r_j over the steps to .. from-1 (and over the neighbours).
 // labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
@@ -86,6 +96,7 @@ class SequenceDates {
   SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
                 std::map<int, int> parent_of, double error, double limit, int pause_steps);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+  std::vector<std::pair<int, int>> still_roots();
   std::vector<DateChange> dates();
   const std::vector<int>& labels() const { return labels_; }
 
@@ -121,6 +132,8 @@ class SequenceDates {
   double error_;
   double limit_;
   int pause_steps_;
+  std::set<int> root_ids_;                // the clusters without a parent, final or not
+  std::vector<DateChange> still_dates_;  // still_roots()' dates, which dates() reports
 };
 
 }  // namespace meshseq
