@@ -325,3 +325,46 @@ TEST_CASE("Vertices in no triangle join the cluster whose motion they share, not
   CHECK(labels[n] == labels[0]);           // the still one with the still half
   CHECK(labels[n + 1] == labels[n - 1]);   // the moving one with the moving half
 }
+
+TEST_CASE("Two clusters that trade vertices trade kinds and motions, and the refit follows", "[segmenter]") {
+  // The strip whose part x > 6 turns from step 3: the still cluster and the turning one trade
+  // vertices, as SequenceDates::still_roots trades them, then kinds: each id keeps its first
+  // step and parent, and the refit gives the turning part's motions to the id it now holds.
+  const TriangleMesh m = strip(12, 2);
+  Segmenter seg(m, params());
+  auto steps = [&](auto&& take) {
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (int step = 0; step < 5; ++step) {
+      std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d::Zero());
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      for (std::size_t v = 0; v < X.size() && step >= 3; ++v)
+        if (m.V[v].x() > 6.0) {
+          const Eigen::Vector3d c(6, X[v].y(), 0);
+          D[v] = (R * (X[v] - c) + c) - X[v];
+        }
+      take(X, D);
+      for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+    }
+  };
+  steps([&](const auto& X, const auto& D) { seg.add_step(X, D); });
+  std::vector<int> labels = seg.labels();
+  const int moving = labels[m.V.size() - 1], still = labels[0];
+  REQUIRE(seg.clusters()[moving].motions.size() == 2);
+  trade_labels(labels, moving, still);
+  seg.adopt_labels(labels);
+  seg.trade_kinds(moving, still, "still side");
+  CHECK(seg.clusters()[still].kind == ClusterKind::rigid);
+  CHECK(seg.clusters()[moving].kind == ClusterKind::static_);
+  CHECK(seg.clusters()[still].motions.size() == 2);
+  CHECK(seg.clusters()[moving].motions.empty());
+  CHECK(seg.clusters()[moving].first_frame == 3);
+  REQUIRE(seg.kind_changes().size() == 2);
+  CHECK(seg.kind_changes()[0].cluster == still);
+  CHECK(std::string(seg.kind_changes()[1].read) == "still side");
+  seg.begin_refit();
+  steps([&](const auto& X, const auto& D) { seg.refit_step(X, D); });
+  const auto& motions = seg.clusters()[still].motions;
+  REQUIRE(motions.size() == 2);
+  CHECK(motions[0].frame == 3);
+  CHECK(seg.clusters()[moving].motions.empty());
+}

@@ -486,6 +486,26 @@ void Segmenter::apply_kinds(const std::vector<KindChange>& k) {
   }
 }
 
+void Segmenter::trade_kinds(int a, int b, const char* read) {
+  const int n = static_cast<int>(records_.size());
+  if (a < 0 || a >= n || b < 0 || b >= n || a == b) throw std::invalid_argument("trade_kinds: no such pair of clusters");
+  ClusterRecord& A = records_[a];
+  ClusterRecord& B = records_[b];
+  std::swap(A.kind, B.kind);
+  std::swap(A.motions, B.motions);
+  for (auto& l : live_) {
+    if (l.id == a) l.kind = A.kind;
+    else if (l.id == b) l.kind = B.kind;
+  }
+  for (auto& e : events_) {
+    if (e.type != Event::Type::created) continue;
+    if (e.cluster == a) e.kind = A.kind;
+    else if (e.cluster == b) e.kind = B.kind;
+  }
+  kind_changes_.push_back(KindChange{b, B.kind, 0.0, read});
+  kind_changes_.push_back(KindChange{a, A.kind, 0.0, read});
+}
+
 void Segmenter::apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m) {
   merges_.insert(merges_.end(), m.begin(), m.end());
   adopt_labels(labels);

@@ -86,6 +86,10 @@ class Segmenter {
   // Take kinds decided over the sequence (SequenceKinds): the cluster's record, its creation
   // event and its recorded rigid steps take the new kind.
   void apply_kinds(const std::vector<KindChange>& k);
+  // Two clusters that traded vertices (SequenceDates::still_roots) trade kinds and recorded
+  // motions too, and their creation events the kinds; recorded as two kind changes (b's, then
+  // a's) read as `read`.
+  void trade_kinds(int a, int b, const char* read);
   // Take whole-sequence merges (SequenceMerge) with the labels they left.
   void apply_merges(const std::vector<int>& labels, const std::vector<Merge>& m);
   // Take whole-sequence stretch merges (SequenceStretchMerge) with the labels they left and

@@ -250,18 +250,11 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
                     p.merge_limit, registered ? 0 : kPauseSteps);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { d.add_step(X, D); });
     tick("dates");
-    const auto kinds = kinds_of(seg);
-    std::vector<KindChange> swapped;
     // A still part cut from the moving cluster of frame 0 takes its place (the still side went
-    // on as it was at frame 0); the two swap kinds as they swapped vertices.
-    for (const auto& [moving, root] : d.still_roots()) {
-      swapped.push_back(KindChange{root, ClusterKind::static_, 0.0, "still side"});
-      swapped.push_back(KindChange{moving, kinds.at(root), 0.0, "still side"});
-    }
-    if (!swapped.empty()) {
-      seg.adopt_labels(d.labels());
-      seg.apply_kinds(swapped);
-    }
+    // on as it was at frame 0); the two trade kinds and motions as they traded vertices.
+    const auto still_sides = d.still_roots();
+    if (!still_sides.empty()) seg.adopt_labels(d.labels());
+    for (const auto& [moving, root] : still_sides) seg.trade_kinds(moving, root, "still side");
     const auto changes = d.dates();
     if (std::any_of(changes.begin(), changes.end(), [](const DateChange& c) { return c.traded >= 0; }))
       seg.adopt_labels(d.labels());
