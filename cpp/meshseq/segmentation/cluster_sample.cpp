@@ -21,9 +21,13 @@ ClusterSample::OnSurface ClusterSample::fit_onto(const SurfaceQueries& surface, 
   const FitSums S = tracked_sums(Xf);
   OnSurface out;
   out.rigid = fit_onto_surface(at_rest, fit_rigid(S).uncentred(centre), surface, MotionKind::rigid);
-  if (with_stretch)
-    out.stretch = fit_stretch_onto_surface(at_rest, fit_stretch(S).uncentred(centre), out.rigid.motion, surface);
+  if (with_stretch) out.stretch = fit_stretch_onto(surface, S, out.rigid);
   return out;
+}
+
+SurfaceFit ClusterSample::fit_stretch_onto(const SurfaceQueries& surface, const FitSums& tracked,
+                                           const SurfaceFit& rigid) const {
+  return fit_stretch_onto_surface(at_rest, fit_stretch(tracked).uncentred(centre), rigid.motion, surface);
 }
 
 FitSums ClusterSample::tracked_sums(const std::vector<Eigen::Vector3d>& Xf) const {

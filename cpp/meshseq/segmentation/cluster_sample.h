@@ -10,6 +10,9 @@
 //               tracked positions; with_stretch, also the uniaxial stretch, started from the
 //               tracked stretch and from that rigid result, the better kept
 //               (fit_stretch_onto_surface). The tracking only gives the starts.
+// fit_stretch_onto(surface, tracked, rigid)  the stretch of fit_onto alone: tracked the sample's
+//               tracked_sums, rigid its rigid fit onto the surface (for a caller that decides on
+//               the rigid fit whether it needs the stretch).
 // tracked_sums(Xf)  the fit sums from the sample's frame-0 points to their tracked positions Xf
 //               (of every frame-0 vertex), both about the sample's centroid: the fits to the
 //               tracked positions, which start those onto the surface.
@@ -34,6 +37,7 @@ struct ClusterSample {
     SurfaceFit rigid, stretch;  // stretch: only when asked for
   };
   OnSurface fit_onto(const SurfaceQueries& surface, const std::vector<Eigen::Vector3d>& Xf, bool with_stretch) const;
+  SurfaceFit fit_stretch_onto(const SurfaceQueries& surface, const FitSums& tracked, const SurfaceFit& rigid) const;
   FitSums tracked_sums(const std::vector<Eigen::Vector3d>& Xf) const;
   std::vector<double> rest_distances(const SurfaceQueries& surface) const;
 

@@ -72,7 +72,7 @@ std::vector<const SequenceDates::Cluster*> SequenceDates::bordering(int id, int 
   return out;
 }
 
-// The child and its parent trade vertices: labels, fit sums and the adjacency between clusters.
+// The child and its parent trade vertices: labels, fit sums, kinds and the adjacency between clusters.
 void SequenceDates::trade(int child, int parent) {
   trade_labels(labels_, child, parent);
   auto swap_id = [&](int l) { return l == child ? parent : l == parent ? child : l; };
@@ -83,6 +83,7 @@ void SequenceDates::trade(int child, int parent) {
   }
   adjacent_ = std::move(adjacent);
   std::swap(clusters_.at(child).steps, clusters_.at(parent).steps);
+  std::swap(clusters_.at(child).kind, clusters_.at(parent).kind);
 }
 
 double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step) const {
@@ -137,7 +138,6 @@ std::vector<std::pair<int, int>> SequenceDates::still_roots() {
       alike = !(ratio(p->second, c, static_cast<std::size_t>(j)) > limit_);
     if (!alike) continue;
     trade(id, c.parent);
-    std::swap(c.kind, p->second.kind);
     out.emplace_back(id, c.parent);
   }
   return out;

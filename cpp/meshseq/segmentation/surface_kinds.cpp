@@ -4,8 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "meshseq/fit/stretch_fit.h"
-#include "meshseq/fit/surface_fit.h"
 #include "meshseq/matching/projection.h"
 #include "meshseq/parallel.h"
 
@@ -64,8 +62,7 @@ void SurfaceKinds::add(Tally& t, const SurfaceQueries& surface, const std::vecto
     t.moves = true;
     return;
   }
-  const SurfaceFit stretch =
-      fit_stretch_onto_surface(X, fit_stretch(t.sample.tracked_sums(Xf)).uncentred(centre), rigid.motion, surface);
+  const SurfaceFit stretch = t.sample.fit_stretch_onto(surface, t.sample.tracked_sums(Xf), rigid);
   const double fitted = std::min(by_rigid, stretch.distances.empty() ? rest : median_square(stretch.distances));
   if (rest > 4.0 * fitted) t.moves = true;
   if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);

@@ -39,11 +39,13 @@
 // of the two, as a rigid fit of a stretching part may do no better than rest). The median, as a
 // cluster's boundary still holds some of its neighbour's vertices (the relaxation comes later),
 // and the fits take up part of their motion: on a noisy 40-frame tube the still part's cluster
-// read a mean 4.4 x closer at its worst frame, from one sampled point 16 x the noise off. The matching's bias drags a still
-// part's end along with its moving neighbour, and noise then lets a step cut it off as rigid;
-// its tracked positions move by about 4 x t_transf, but on the surfaces it stays put. Measured:
-// such ends read 1.9 and 2.7 at their worst frame, every cluster that moves 14 or more (the
-// decimated horses, the camel, the gears, the tubes' moving parts). A distance to a surface does
+// read a mean 4.4 x closer at its worst frame, from one sampled point 16 x the noise off (the
+// median: 2.45). The matching's bias drags a still part's end along with its moving neighbour,
+// and noise then lets a step cut it off as rigid; its tracked positions move by about 4 x
+// t_transf, but on the surfaces it stays put. Measured with the mean: such ends read 1.9 and 2.7
+// at their worst frame, every cluster that moves 14 or more (the decimated horses, the camel,
+// the gears, the tubes' moving parts); with the median, on the 40-frame tubes 1 and 3, still
+// clusters 1.75 and 2.45, moving ones 9.5 and more. A distance to a surface does
 // not see a slide along it, so a part that only slides along itself (a smooth cylinder turning
 // about its axis) reads static, as its matching cannot see that motion either.
 //
