@@ -304,6 +304,30 @@ TEST_CASE("A cluster dated earlier over the sequence moves its record, event and
   CHECK((motions[0].motion.b - Eigen::Vector3d(0, 0, 1)).norm() < 1e-9);
 }
 
+TEST_CASE("A cluster dated later over the sequence takes the neighbour it moved with as its parent", "[segmenter]") {
+  // The far columns, cut at step 1, dated from step 2 (as SequenceDates::ends would, had they
+  // moved with the rest until then): the record, its parent and its creation event say so, and
+  // the steps before 2 are no longer its own.
+  const TriangleMesh m = strip(40, 2);
+  Segmenter seg(m, average_params());
+  translate_then_part(seg, m, [](double x) { return x >= 36.0; });
+  const int far = seg.labels()[m.V.size() - 1], near = seg.labels()[0];
+  REQUIRE(seg.clusters()[far].first_frame == 1);
+  REQUIRE_FALSE(seg.clusters()[far].motions.empty());
+  CHECK_THROWS_AS(seg.apply_dates({DateChange{far, 1, 2, 1.5}}), std::invalid_argument);  // no neighbour
+  CHECK_THROWS_AS(seg.apply_dates({DateChange{near, 0, 1, 1.5, -1, far}}), std::invalid_argument);  // a cycle
+  CHECK(seg.descends(far, near));
+  CHECK_FALSE(seg.descends(near, far));
+  seg.apply_dates({DateChange{far, 1, 2, 1.5, -1, near}});
+  CHECK(seg.clusters()[far].first_frame == 2);
+  CHECK(seg.clusters()[far].parent == near);
+  CHECK(seg.clusters()[far].motions.empty());
+  bool found = false;
+  for (const auto& e : seg.events())
+    if (e.cluster == far && e.type == Event::Type::created) found = e.frame == 2;
+  CHECK(found);
+}
+
 TEST_CASE("Vertices in no triangle join the cluster whose motion they share, not clusters of their own",
           "[segmenter]") {
   // The strip of the first case plus two vertices in no triangle: one still, one moving with

@@ -315,3 +315,49 @@ TEST_CASE("A still part cut from a cluster of frame 0 that is gone is dated from
   CHECK(changes[0].to == 0);
   CHECK(d.labels() == labels);
 }
+
+namespace {
+// The strip in three bands: 0 (x <= 4, the cluster of frame 0), 1 (4 < x <= 8, cut from 0 at
+// step 1) and 2 (x > 8, first step `first`, parent `parent`), all rigid. Everything translates
+// by (0, 0, 1) a step; from step 1 bands 1 and 2 move 3 bounds further along z, as one; from
+// step `turn` band 2 alone also moves 3 bounds along y a step, and by `drift` bounds along y
+// at every step from 1.
+std::vector<DateChange> chain_end(int first, int parent, int turn, double drift = 0.0) {
+  const TriangleMesh m = test::grid(12, 2);
+  const std::vector<int> labels = three_bands(m, 1, 2);
+  SequenceDates d = three_rigid(m, labels, {{0, 0}, {1, 1}, {2, first}}, {{0, -1}, {1, 0}, {2, parent}}, 0);
+  const double bound = kError * std::sqrt(2.0);
+  feed(d, m, 8, [&](std::size_t v, int step) {
+    const int band = labels[v];
+    const double y = band == 2 ? (step >= turn ? 3.0 * bound : 0.0) + (step >= 1 ? drift * bound : 0.0) : 0.0;
+    return Eigen::Vector3d(0, y, band > 0 && step >= 1 ? 3.0 * bound : 0.0);
+  });
+  CHECK(d.dates().empty());  // nothing parted before its cut
+  return d.ends();
+}
+}  // namespace
+
+TEST_CASE("The end of a chain that moved with its only neighbour is dated from the step it parted", "[dates]") {
+  // Band 2 as the cluster of frame 0 (the steps left frame 0's id on the far part), or cut
+  // with band 1 at step 1: either way it moved as band 1 until step 5. Band 0, the other end,
+  // parted from band 1 at band 1's own first step: that is band 1's date, not band 0's.
+  for (const auto& [first, parent] : {std::pair{0, -1}, std::pair{1, 0}}) {
+    const auto changes = chain_end(first, parent, 5);
+    REQUIRE(changes.size() == 1);
+    CHECK(changes[0].cluster == 2);
+    CHECK(changes[0].from == first);
+    CHECK(changes[0].to == 5);
+    CHECK(changes[0].parent == 1);
+    CHECK(changes[0].ratio > 1.0);
+  }
+}
+
+TEST_CASE("The end of a chain that parts slowly from its first step keeps about that step", "[dates]") {
+  // Band 2 drifts from band 1 by 0.8 bounds a step from step 1, within the limit at every step,
+  // then turns at step 5. Composed, the drift passes what the steps' errors add up to at the
+  // second step (0.8 x 2 / sqrt 2 = 1.13): a slow parting is not pushed to the turn.
+  const auto changes = chain_end(1, 0, 5, 0.8);
+  REQUIRE(changes.size() <= 1);
+  if (!changes.empty()) CHECK(changes[0].to <= 2);
+  CHECK(chain_end(1, 0, 1).empty());  // it turned at its cut: nothing to move
+}

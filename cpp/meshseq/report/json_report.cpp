@@ -171,6 +171,8 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "{\"cluster\": " << c.cluster << ", \"from\": " << frame(c.from) << ", \"to\": " << frame(c.to)
       << ", \"ratio\": " << num(c.ratio) << ", \"traded_with\": ";
     if (c.traded >= 0) o << c.traded; else o << "null";
+    o << ", \"moved_with\": ";
+    if (c.parent >= 0) o << c.parent; else o << "null";
     o << "}";
   });
   // Extra members from the caller, spliced into the top-level object.

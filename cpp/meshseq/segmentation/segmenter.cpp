@@ -520,10 +520,16 @@ void Segmenter::apply_stretch_merges(const std::vector<int>& labels, const std::
 
 void Segmenter::apply_dates(const std::vector<DateChange>& d) {
   for (const auto& c : d) {
-    if (c.cluster < 0 || c.cluster >= static_cast<int>(records_.size()) || c.to > c.from || c.to < 0)
-      throw std::invalid_argument("apply_dates: no such cluster, or not an earlier step");
+    if (c.cluster < 0 || c.cluster >= static_cast<int>(records_.size()) || c.to < 0 || (c.to > c.from && c.parent < 0))
+      throw std::invalid_argument("apply_dates: no such cluster, or a later step without the neighbour it moved with");
+    if (c.parent >= static_cast<int>(records_.size()) || (c.parent >= 0 && descends(c.parent, c.cluster)))
+      throw std::invalid_argument("apply_dates: the new parent is no cluster, or descends from the cluster");
     ClusterRecord& r = records_[c.cluster];
-    if (r.kind != ClusterKind::static_) {
+    if (c.to > c.from) {  // later: until then it moved with its neighbour, now its parent
+      r.parent = c.parent;
+      r.motions.erase(std::remove_if(r.motions.begin(), r.motions.end(), [&](const StepMotion& m) { return m.frame < c.to; }),
+                      r.motions.end());
+    } else if (r.kind != ClusterKind::static_) {
       std::vector<StepMotion> gained;
       for (int f = c.to; f < r.first_frame; ++f) gained.push_back(StepMotion{f, r.kind, Motion{}});
       r.motions.insert(r.motions.begin(), gained.begin(), gained.end());
@@ -570,6 +576,12 @@ void Segmenter::refit_step(const std::vector<Eigen::Vector3d>& X, const std::vec
     refit_ = -1;
     old_kinds_.clear();
   }
+}
+
+bool Segmenter::descends(int id, int ancestor) const {
+  for (; id >= 0; id = records_[id].parent)
+    if (id == ancestor) return true;
+  return false;
 }
 
 // The kind a cluster moved by at a step, while refitting: from its own motions of the steps,

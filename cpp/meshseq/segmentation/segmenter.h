@@ -98,8 +98,12 @@ class Segmenter {
                             const std::vector<KindChange>& k);
   // Take first steps decided over the sequence (SequenceDates): the record and its creation
   // event move to the earlier step, and the steps gained move by the cluster's kind (the refit
-  // fits them).
+  // fits them). A later step (SequenceDates::ends) needs the neighbour it moved with until then,
+  // which becomes its parent (not one that descends from it); the steps before it are dropped
+  // from its record (the refit poses them by the parent's kind).
   void apply_dates(const std::vector<DateChange>& d);
+  // Whether cluster id is `ancestor` or descends from it (by the parents recorded).
+  bool descends(int id, int ancestor) const;
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
   // every step they moved (before a cluster's first step, by its parent's kind then), and
   // re-pose frame 0 with them: call begin_refit(), then refit_step(X, D) for every step in

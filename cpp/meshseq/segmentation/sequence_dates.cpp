@@ -184,4 +184,74 @@ std::vector<DateChange> SequenceDates::dates() {
   return out;
 }
 
+namespace {
+struct Affine {
+  Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+};
+}  // namespace
+
+double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, const Eigen::Matrix3d& L,
+                                       const Eigen::Vector3d& b) const {
+  const FitSums& S = c.steps[from];
+  if (!(S.n > 0.0)) return 0.0;
+  FitSums x;  // c's positions at frame `from`, relative to that step's centre; y = 0
+  x.n = S.n;
+  x.sx = S.sx;
+  x.sxx = S.sxx;
+  Motion d;  // the difference, on positions relative to the centre of step `from`
+  d.L = L;
+  d.b = L * centres_[from] + b;
+  return std::sqrt(d.sse(x) / x.n) / (error_ * std::sqrt(2.0 * steps));
+}
+
+std::pair<int, double> SequenceDates::parting_step(const Cluster& c, const Cluster& q, int from) const {
+  const int steps = static_cast<int>(c.steps.size());
+  if (from < 0 || from >= steps) return {steps, 0.0};
+  std::vector<Motion> wc, wq;  // per step, input coordinates
+  for (int m = 0; m < steps; ++m) {
+    wc.push_back(fit_motion(c.kind, c.steps[m]).uncentred(centres_[m]));
+    wq.push_back(fit_motion(q.kind, q.steps[m]).uncentred(centres_[m]));
+  }
+  Affine Tc, Tq;  // composed from frame `from` to frame k + 1
+  for (int k = from; k < steps; ++k) {
+    Tc = Affine{wc[k].L * Tc.L, wc[k].L * Tc.b + wc[k].b};
+    Tq = Affine{wq[k].L * Tq.L, wq[k].L * Tq.b + wq[k].b};
+    if (!(difference_ratio(c, from, k - from + 1, Tc.L - Tq.L, Tc.b - Tq.b) > limit_)) continue;
+    // Parted by step k: from the step that starts the window ending at k that parts most
+    // (composed from frame s to frame k + 1, going back: T_s..k = T_s+1..k o W_s).
+    int start = k;
+    double most = 0.0;
+    Affine Uc, Uq;
+    for (int s = k; s >= from; --s) {
+      Uc = Affine{Uc.L * wc[s].L, Uc.L * wc[s].b + Uc.b};
+      Uq = Affine{Uq.L * wq[s].L, Uq.L * wq[s].b + Uq.b};
+      const double r = difference_ratio(c, s, k - s + 1, Uc.L - Uq.L, Uc.b - Uq.b);
+      if (r > most) std::tie(start, most) = std::pair{s, r};
+    }
+    return {start, most};
+  }
+  return {steps, 0.0};
+}
+
+std::vector<DateChange> SequenceDates::ends(const std::function<bool(const DateChange&)>& take) {
+  std::vector<DateChange> out;
+  for (auto& [id, c] : clusters_) {
+    if (c.kind == ClusterKind::static_) continue;
+    int next = -1, count = 0;  // the final clusters that border it
+    for (const auto& [q, cq] : clusters_)
+      if (q != id && borders(id, q)) next = q, ++count;
+    if (count != 1) continue;
+    const Cluster& q = clusters_.at(next);
+    const auto [to, ratio] = parting_step(c, q, std::max(c.first, 0));
+    // Not when the neighbour's own motion began there: then the parting is its date, not c's.
+    if (to <= c.first || to >= static_cast<int>(c.steps.size()) || q.first >= to) continue;
+    const DateChange change{id, c.first, to, ratio, -1, next};
+    if (!take(change)) continue;
+    out.push_back(change);
+    c.first = to;
+  }
+  return out;
+}
+
 }  // namespace meshseq

@@ -54,6 +54,25 @@
 //               (reported by dates()).
 // dates()       the changes, by cluster id: {cluster, from, to, ratio, traded}, ratio the
 //               smallest r_j over the steps to .. from-1 (and over the neighbours).
+// ends()        after dates(): the end of a chain (a moving cluster that borders exactly one
+//               final cluster q) that moved with q for a while after its first step is dated
+//               from where it parted from q. The steps can leave frame 0's id, or a piece the
+//               noise cut off early, on the far part of a limb, which then moves with its
+//               neighbour until its own joint starts to work (a 40-frame registered tube: part
+//               3 dated 0 or 4, its joint turns from step 24). Dating goes back only; this
+//               goes forward. With c's and q's motions composed from c's first step f to frame
+//               k + 1, a real joint's parting adds up linearly, the errors' only as a random
+//               walk (SequenceMerge's bound): the first k at which the composed difference
+//               passes limit x error x sqrt(2 (k - f + 1)) says they had parted by then, and the
+//               parting starts at the s in f .. k whose window s .. k parts most (a drift that
+//               began at s0 makes the ratio grow as sqrt(k - s + 1) for s >= s0 and shrink
+//               before). A slow parting from f on passes the bound within a few steps and
+//               keeps about f; the next step of a two-sided joint (q's own first step at or
+//               after the parting) dates q, not c. The changes, {cluster, from, to (later),
+//               ratio (of that window), parent = q}: q becomes its parent, whose motion it had
+//               until `to`. Each is offered to take(change) as it is found, which applies it
+//               and says whether it did (the caller's record of parents: not when q descends
+//               from c); the ones taken are returned.
 // labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
 //               at which it moved with its parent trades its vertices with the parent when it,
 //               not the parent, is the side that went on: the steps can cut the two only after
@@ -70,6 +89,7 @@
 //               from = to when it only traded.
 // Memory: per step and cluster one FitSums.
 #pragma once
+#include <functional>
 #include <map>
 #include <set>
 #include <utility>
@@ -86,6 +106,7 @@ struct DateChange {
   int to;        // the step its motion parted from its parent's (or its neighbours')
   double ratio;  // the smallest r_j over steps to .. from-1 (> limit)
   int traded = -1;  // the parent it traded vertices with (labels()), -1 none
+  int parent = -1;  // ends(): the neighbour it moved with until `to`, its parent now; -1 unchanged
 };
 
 // Steps of a pause in a relative motion that the dating passes over (see above).
@@ -98,6 +119,7 @@ class SequenceDates {
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<std::pair<int, int>> still_roots();
   std::vector<DateChange> dates();
+  std::vector<DateChange> ends(const std::function<bool(const DateChange&)>& take = [](const DateChange&) { return true; });
   const std::vector<int>& labels() const { return labels_; }
 
  private:
@@ -124,6 +146,15 @@ class SequenceDates {
   // The clusters that border cluster id, but for `except` (-1: none).
   std::vector<const Cluster*> bordering(int id, int except) const;
   void trade(int child, int parent);
+  // Where c parts from q, going on from step `from`: the first step k at which their motions
+  // composed from frame `from` to frame k + 1 differ by more than limit x what k - from + 1
+  // steps' errors add up to; then the step s in from .. k whose window s .. k parts most
+  // (the start of the parting, not the step it had added up by), and that window's ratio.
+  // {steps, 0} if they never part.
+  std::pair<int, double> parting_step(const Cluster& c, const Cluster& q, int from) const;
+  // RMS over c's vertices at frame `from` of the affine difference (L, b) (input coordinates),
+  // over what `steps` steps' errors add up to (error x sqrt(2 steps)).
+  double difference_ratio(const Cluster& c, int from, int steps, const Eigen::Matrix3d& L, const Eigen::Vector3d& b) const;
 
   std::vector<int> labels_;
   std::set<std::pair<int, int>> adjacent_;

@@ -259,6 +259,14 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     if (std::any_of(changes.begin(), changes.end(), [](const DateChange& c) { return c.traded >= 0; }))
       seg.adopt_labels(d.labels());
     seg.apply_dates(changes);
+    // The end of a chain that moved with its one neighbour for a while after its first step is
+    // dated from where the two parted; not when that neighbour descends from it (a cluster cut
+    // from it, whose parent it would become in turn).
+    d.ends([&](const DateChange& c) {
+      if (seg.descends(c.parent, c.cluster)) return false;
+      seg.apply_dates({c});
+      return true;
+    });
   }
   // The final boundaries where the frames' own surfaces put them (on the frames the kind test
   // reads there): the steps' relaxation judges by matched displacements, which blur across a
