@@ -40,6 +40,7 @@ add_library(meshseq_core STATIC
   cpp/meshseq/segmentation/cluster_poses.cpp
   cpp/meshseq/segmentation/cluster_sample.cpp
   cpp/meshseq/segmentation/surface_kinds.cpp
+  cpp/meshseq/segmentation/surface_stretch_merge.cpp
   cpp/meshseq/segmentation/surface_misfit.cpp
   cpp/meshseq/segmentation/surface_relaxation.cpp
   cpp/meshseq/segmentation/sequence_static.cpp

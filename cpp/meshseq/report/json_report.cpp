@@ -165,7 +165,8 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"ratio\": " << num(m.ratio) << "}";
   });
   list(o, "stretch_merges", seg.stretch_merges(), [&](const Merge& m) {
-    o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio) << "}";
+    o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio)
+      << ", \"read\": " << json_string(m.read) << "}";
   });
   list(o, "dates_over_sequence", seg.date_changes(), [&](const DateChange& c) {
     o << "{\"cluster\": " << c.cluster << ", \"from\": " << frame(c.from) << ", \"to\": " << frame(c.to)

@@ -38,6 +38,7 @@ struct Merge {
   int cluster;   // the cluster merged away
   int into;      // the cluster that took its vertices
   double ratio;  // its ratio, as above (< limit)
+  const char* read = "tracked";  // stretch merges: on the tracked positions, or "surfaces"
 };
 
 class SequenceMerge {

@@ -13,6 +13,7 @@
 #include "meshseq/segmentation/sequence_relaxation.h"
 #include "meshseq/segmentation/sequence_static.h"
 #include "meshseq/segmentation/sequence_stretch_merge.h"
+#include "meshseq/segmentation/surface_stretch_merge.h"
 
 namespace meshseq {
 
@@ -205,6 +206,20 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // split can leave a still piece of its parent as the rigid side (a galloping quadruped's upper
   // leg cut from the piece of body the steps had given it).
   surface_kinds(false);
+  // A slice of a stretched part that the tracked positions left rigid beside it (next to a
+  // still part, where the stretch barely moves it), judged on the surfaces.
+  if (registered && surfaces) {
+    SurfaceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), X0, seg.steps());
+    if (!m.frames().empty()) {
+      surfaces(m.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { m.add_frame(X, mesh); });
+      tick("stretches on the surfaces");
+      const auto merges = m.merge();
+      if (!merges.empty()) {
+        seg.apply_stretch_merges(m.labels(), merges, {});
+        relax();
+      }
+    }
+  }
 
   std::vector<Split> splits;
   const auto labels0 = seg.labels();
