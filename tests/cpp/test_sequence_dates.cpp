@@ -361,3 +361,47 @@ TEST_CASE("The end of a chain that parts slowly from its first step keeps about 
   if (!changes.empty()) CHECK(changes[0].to <= 2);
   CHECK(chain_end(1, 0, 1).empty());  // it turned at its cut: nothing to move
 }
+
+namespace {
+// The strip in two (x <= 4 the parent, first step 0; x > 4 the child, cut at step 4, where it
+// turns off by 3 bounds along y). At steps 1-3 the child is pushed along z by `push` bounds a
+// step: as a whole (a translation), or by push x (1 + 1.5 cos(pi (x - 4) / 2)) (a wave along the
+// child, which no rigid motion takes up). Registered dating (pause 0), with or without
+// compose_back.
+std::vector<DateChange> pushed(double push, bool smooth, bool compose_back) {
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : 1;
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, {{0, 0}, {1, 4}},
+                  {{0, -1}, {1, 0}}, kError, 1.0, 0, compose_back);
+  const double bound = kError * std::sqrt(2.0);
+  feed(d, m, 6, [&](std::size_t v, int step) {
+    if (labels[v] != 1) return Eigen::Vector3d::Zero().eval();
+    const double wave = 1.0 + 1.5 * std::cos(M_PI * (m.V[v].x() - 4.0) / 2.0);
+    const double z = step >= 1 && step <= 3 ? push * bound * (smooth ? wave : 1.0) : 0.0;
+    return Eigen::Vector3d(0, step >= 4 ? 3.0 * bound : 0.0, z);
+  });
+  return d.dates();
+}
+}  // namespace
+
+TEST_CASE("A registered child pushed slowly before its cut is dated from the push, composed over the steps",
+          "[dates]") {
+  // 0.8 bounds a step: within the limit at every step, so the walk back stops at step 3; composed
+  // over steps 1-3 the push is 2.4 bounds against sqrt 3 of error (1.39 x the bound).
+  CHECK(pushed(0.8, false, false).empty());
+  const auto changes = pushed(0.8, false, true);
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].from == 4);
+  CHECK(changes[0].to == 1);
+  CHECK(changes[0].ratio > 1.0);
+}
+
+TEST_CASE("A drag before the cut that the child's own rigid motion does not take up keeps the date",
+          "[dates]") {
+  // CPD's smooth field drags a leg along with its swinging neighbour before its own motion
+  // starts, and deforms it: composed the drag passes the bound too (about 1.5), but the child's
+  // own fit leaves it further off than the step error, which a part that moves as one does not.
+  CHECK(pushed(0.9, true, true).empty());
+  CHECK(pushed(0.9, false, true).size() == 1);  // the same push as a whole is dated
+}

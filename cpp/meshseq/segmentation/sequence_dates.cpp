@@ -11,12 +11,14 @@
 namespace meshseq {
 
 SequenceDates::SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
-                             std::map<int, int> parent_of, double error, double limit, int pause_steps)
+                             std::map<int, int> parent_of, double error, double limit, int pause_steps,
+                             bool compose_back)
     : labels_(std::move(labels)),
       adjacent_(adjacent_label_pairs(adj, labels_)),
       error_(error),
       limit_(limit),
-      pause_steps_(pause_steps) {
+      pause_steps_(pause_steps),
+      compose_back_(compose_back) {
   if (!(error > 0.0)) throw std::invalid_argument("SequenceDates: the step error must be > 0");
   for (const auto& [id, parent] : parent_of)
     if (parent < 0) root_ids_.insert(id);
@@ -160,6 +162,13 @@ std::vector<DateChange> SequenceDates::dates() {
     }
     if (against.empty()) continue;
     auto [to, least] = date_back(c, against, lowest);
+    // A slow parting before that (a part pushed along before it turns): with the two motions
+    // composed over the steps before `to`, from the start of the window that parts most, when
+    // that passes the bound and the child moved by its own model within the step error there.
+    if (compose_back_ && by_parent && to > lowest && to <= static_cast<int>(c.steps.size())) {
+      const auto [start, most] = parting_start(c, p->second, lowest, to - 1);
+      if (start < to && most > limit_ && moved_by_own_model(c, start, to - 1)) std::tie(to, least) = std::pair{start, most};
+    }
     const int side = by_parent ? chain_side(id, c.parent) : 0;
     // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
     // child that did, dated back or not, trades vertices.
@@ -205,33 +214,45 @@ double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, co
   return std::sqrt(d.sse(x) / x.n) / (error_ * std::sqrt(2.0 * steps));
 }
 
+std::pair<int, double> SequenceDates::parting_start(const Cluster& c, const Cluster& q, int lowest, int end) const {
+  // Composed from frame s to frame end + 1, going back: T_s..end = T_s+1..end o W_s.
+  int start = end + 1;
+  double most = 0.0;
+  Affine Uc, Uq;
+  for (int s = end; s >= lowest; --s) {
+    const Motion wc = fit_motion(c.kind, c.steps[s]).uncentred(centres_[s]);
+    const Motion wq = fit_motion(q.kind, q.steps[s]).uncentred(centres_[s]);
+    Uc = Affine{Uc.L * wc.L, Uc.L * wc.b + Uc.b};
+    Uq = Affine{Uq.L * wq.L, Uq.L * wq.b + Uq.b};
+    const double r = difference_ratio(c, s, end - s + 1, Uc.L - Uq.L, Uc.b - Uq.b);
+    if (r > most) std::tie(start, most) = std::pair{s, r};
+  }
+  return {start, most};
+}
+
 std::pair<int, double> SequenceDates::parting_step(const Cluster& c, const Cluster& q, int from) const {
   const int steps = static_cast<int>(c.steps.size());
   if (from < 0 || from >= steps) return {steps, 0.0};
-  std::vector<Motion> wc, wq;  // per step, input coordinates
-  for (int m = 0; m < steps; ++m) {
-    wc.push_back(fit_motion(c.kind, c.steps[m]).uncentred(centres_[m]));
-    wq.push_back(fit_motion(q.kind, q.steps[m]).uncentred(centres_[m]));
-  }
   Affine Tc, Tq;  // composed from frame `from` to frame k + 1
   for (int k = from; k < steps; ++k) {
-    Tc = Affine{wc[k].L * Tc.L, wc[k].L * Tc.b + wc[k].b};
-    Tq = Affine{wq[k].L * Tq.L, wq[k].L * Tq.b + wq[k].b};
-    if (!(difference_ratio(c, from, k - from + 1, Tc.L - Tq.L, Tc.b - Tq.b) > limit_)) continue;
-    // Parted by step k: from the step that starts the window ending at k that parts most
-    // (composed from frame s to frame k + 1, going back: T_s..k = T_s+1..k o W_s).
-    int start = k;
-    double most = 0.0;
-    Affine Uc, Uq;
-    for (int s = k; s >= from; --s) {
-      Uc = Affine{Uc.L * wc[s].L, Uc.L * wc[s].b + Uc.b};
-      Uq = Affine{Uq.L * wq[s].L, Uq.L * wq[s].b + Uq.b};
-      const double r = difference_ratio(c, s, k - s + 1, Uc.L - Uq.L, Uc.b - Uq.b);
-      if (r > most) std::tie(start, most) = std::pair{s, r};
-    }
-    return {start, most};
+    const Motion wc = fit_motion(c.kind, c.steps[k]).uncentred(centres_[k]);
+    const Motion wq = fit_motion(q.kind, q.steps[k]).uncentred(centres_[k]);
+    Tc = Affine{wc.L * Tc.L, wc.L * Tc.b + wc.b};
+    Tq = Affine{wq.L * Tq.L, wq.L * Tq.b + wq.b};
+    // Parted by step k: from the start of the window ending at k that parts most.
+    if (difference_ratio(c, from, k - from + 1, Tc.L - Tq.L, Tc.b - Tq.b) > limit_) return parting_start(c, q, from, k);
   }
   return {steps, 0.0};
+}
+
+bool SequenceDates::moved_by_own_model(const Cluster& c, int from, int end) const {
+  double sse = 0.0, n = 0.0;
+  for (int j = from; j <= end; ++j) {
+    const FitSums& S = c.steps[j];
+    sse += fit_motion(c.kind, S).sse(S);
+    n += S.n;
+  }
+  return n > 0.0 && sse / n <= error_ * error_;
 }
 
 std::vector<DateChange> SequenceDates::ends(const std::function<bool(const DateChange&)>& take) {

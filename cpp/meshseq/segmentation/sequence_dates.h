@@ -22,6 +22,14 @@
 // a fit averages it away, and r_j stays far under the limit before a motion begins): a
 // registered sequence's error is smooth, one step of it can pass the bound over a small
 // cluster, and beyond a pause such steps date a part too early (pause_steps = 0 there).
+// Registered (compose_back): a part pushed slowly before its cut parts by less than the bound at
+// every step. Against its parent, c is then dated from the s whose window s .. to-1 (the two
+// motions composed from frame s to frame `to`) parts most, when that passes limit x error x
+// sqrt(2 (to - s)) and c's own model leaves it within the step error over the window (mean
+// squared residual a vertex at most error^2): a pushed part moves as one, while the matching's
+// smooth field drags a leg along with its swinging neighbour and deforms it (two dragged gallop
+// legs read 19 and 41 x error^2 over their windows, the tubes' pushed parts 0.21-0.32;
+// docs/method.md).
 // Parents come before their children (a child's id is larger), so a parent dated earlier lets
 // its child go further back.
 // Only against a parent that borders the child: a parent's model carried to vertices beyond
@@ -39,7 +47,7 @@
 //
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of, first_of, parent_of (cluster id -> kind, first step, parent id or
-//               -1), error (input units, > 0), limit, pause_steps (see above).
+//               -1), error (input units, > 0), limit, pause_steps, compose_back (see above).
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // still_roots() before dates(): a still cluster (final kind static) cut at step j >= 1 from
@@ -115,7 +123,7 @@ constexpr int kPauseSteps = 2;
 class SequenceDates {
  public:
   SequenceDates(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of, std::map<int, int> first_of,
-                std::map<int, int> parent_of, double error, double limit, int pause_steps);
+                std::map<int, int> parent_of, double error, double limit, int pause_steps, bool compose_back = false);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<std::pair<int, int>> still_roots();
   std::vector<DateChange> dates();
@@ -152,6 +160,12 @@ class SequenceDates {
   // (the start of the parting, not the step it had added up by), and that window's ratio.
   // {steps, 0} if they never part.
   std::pair<int, double> parting_step(const Cluster& c, const Cluster& q, int from) const;
+  // The s in lowest .. end whose window s .. end (c's and q's motions composed from frame s to
+  // frame end + 1) parts most, and that window's ratio; {end + 1, 0} when none parts at all.
+  std::pair<int, double> parting_start(const Cluster& c, const Cluster& q, int lowest, int end) const;
+  // Whether c's own model (its kind's fit at each step) leaves it within the step error over
+  // steps from .. end: mean squared residual a vertex at most error^2.
+  bool moved_by_own_model(const Cluster& c, int from, int end) const;
   // RMS over c's vertices at frame `from` of the affine difference (L, b) (input coordinates),
   // over what `steps` steps' errors add up to (error x sqrt(2 steps)).
   double difference_ratio(const Cluster& c, int from, int steps, const Eigen::Matrix3d& L, const Eigen::Vector3d& b) const;
@@ -163,6 +177,7 @@ class SequenceDates {
   double error_;
   double limit_;
   int pause_steps_;
+  bool compose_back_;
   std::set<int> root_ids_;                // the clusters without a parent, final or not
   std::vector<DateChange> still_dates_;  // still_roots()' dates, which dates() reports
 };

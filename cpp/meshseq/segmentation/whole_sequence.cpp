@@ -262,7 +262,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
     SequenceDates d(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), merged_parents_of(seg), p.step_error(),
-                    p.merge_limit, registered ? 0 : kPauseSteps);
+                    p.merge_limit, registered ? 0 : kPauseSteps, registered);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { d.add_step(X, D); });
     tick("dates");
     // A still part cut from the moving cluster of frame 0 takes its place (the still side went
