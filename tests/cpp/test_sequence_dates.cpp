@@ -368,12 +368,12 @@ namespace {
 // step: as a whole (a translation), or by push x (1 + 1.5 cos(pi (x - 4) / 2)) (a wave along the
 // child, which no rigid motion takes up). Registered dating (pause 0), with or without
 // compose_back.
-std::vector<DateChange> pushed(double push, bool smooth, bool compose_back) {
+std::vector<DateChange> pushed(double push, bool smooth, bool compose_back, int parent = 0) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 4 ? 0 : 1;
   SequenceDates d(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, {{0, 0}, {1, 4}},
-                  {{0, -1}, {1, 0}}, kError, 1.0, 0, compose_back);
+                  {{0, -1}, {1, parent}}, kError, 1.0, 0, compose_back);
   const double bound = kError * std::sqrt(2.0);
   feed(d, m, 6, [&](std::size_t v, int step) {
     if (labels[v] != 1) return Eigen::Vector3d::Zero().eval();
@@ -395,6 +395,10 @@ TEST_CASE("A registered child pushed slowly before its cut is dated from the pus
   CHECK(changes[0].from == 4);
   CHECK(changes[0].to == 1);
   CHECK(changes[0].ratio > 1.0);
+  // A parent that is not final (7: no vertex left): against the cluster that borders it, alike.
+  const auto against_neighbour = pushed(0.8, false, true, 7);
+  REQUIRE(against_neighbour.size() == 1);
+  CHECK(against_neighbour[0].to == 1);
 }
 
 TEST_CASE("A drag before the cut that the child's own rigid motion does not take up keeps the date",

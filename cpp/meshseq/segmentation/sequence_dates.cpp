@@ -162,11 +162,19 @@ std::vector<DateChange> SequenceDates::dates() {
     }
     if (against.empty()) continue;
     auto [to, least] = date_back(c, against, lowest);
-    // A slow parting before that (a part pushed along before it turns): with the two motions
-    // composed over the steps before `to`, from the start of the window that parts most, when
-    // that passes the bound and the child moved by its own model within the step error there.
-    if (compose_back_ && by_parent && to > lowest && to <= static_cast<int>(c.steps.size())) {
-      const auto [start, most] = parting_start(c, p->second, lowest, to - 1);
+    // A slow parting before that (a part pushed along before it turns): with the motions
+    // composed over the steps before `to`, from the start of the window that parts most (the
+    // latest over the clusters it is dated against), when that passes the bound against each
+    // of them and the child moved by its own model within the step error there.
+    if (compose_back_ && to > lowest && to <= static_cast<int>(c.steps.size())) {
+      // Against every one of them: from the latest of their windows' starts.
+      int start = lowest;
+      double most = std::numeric_limits<double>::infinity();
+      for (const Cluster* q : against) {
+        const auto [s, r] = parting_start(c, *q, lowest, to - 1);
+        start = std::max(start, s);
+        most = std::min(most, r);
+      }
       if (start < to && most > limit_ && moved_by_own_model(c, start, to - 1)) std::tie(to, least) = std::pair{start, most};
     }
     const int side = by_parent ? chain_side(id, c.parent) : 0;

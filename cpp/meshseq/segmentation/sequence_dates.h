@@ -23,8 +23,9 @@
 // registered sequence's error is smooth, one step of it can pass the bound over a small
 // cluster, and beyond a pause such steps date a part too early (pause_steps = 0 there).
 // Registered (compose_back): a part pushed slowly before its cut parts by less than the bound at
-// every step. Against its parent, c is then dated from the s whose window s .. to-1 (the two
-// motions composed from frame s to frame `to`) parts most, when that passes limit x error x
+// every step. Against its parent (or every bordering cluster, as above: from the latest of their
+// windows), c is then dated from the s whose window s .. to-1 (the two motions composed from
+// frame s to frame `to`) parts most, when that passes limit x error x
 // sqrt(2 (to - s)) and c's own model leaves it within the step error over the window (mean
 // squared residual a vertex at most error^2): a pushed part moves as one, while the matching's
 // smooth field drags a leg along with its swinging neighbour and deforms it (two dragged gallop
