@@ -35,4 +35,26 @@ struct Motion {
   }
 };
 
+// An affine map y = L x + b in input coordinates, as the fitted step motions of a cluster
+// compose over the steps (SequenceMerge, SequenceDates).
+struct Affine {
+  Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+
+  // w after this one: w o this.
+  Affine then(const Motion& w) const { return Affine{w.L * L, w.L * b + w.b}; }
+  // this one after w: this o w.
+  Affine after(const Motion& w) const { return Affine{L * w.L, L * w.b + b}; }
+};
+
+// The difference of two affine maps on points taken relative to `centre`: (A - B)(x) =
+// dL (x - centre) + dL centre + (bA - bB), as a Motion whose sse over sums with y = 0 is the
+// summed squared norm of the difference.
+inline Motion centred_difference(const Affine& a, const Affine& b, const Eigen::Vector3d& centre) {
+  Motion d;
+  d.L = a.L - b.L;
+  d.b = d.L * centre + a.b - b.b;
+  return d;
+}
+
 }  // namespace meshseq

@@ -89,18 +89,13 @@ void SequenceDates::trade(int child, int parent) {
 }
 
 double SequenceDates::ratio(const Cluster& c, const Cluster& p, std::size_t step) const {
-  const FitSums& S = c.steps[step];
-  if (S.n <= 0.0) return 0.0;
-  const Motion mc = fit_motion(c.kind, S);
+  if (c.steps[step].n <= 0.0) return 0.0;
+  const Motion mc = fit_motion(c.kind, c.steps[step]);
   const Motion mp = fit_motion(p.kind, p.steps[step]);
-  Motion d;
+  Motion d;  // on positions relative to the step's centre, as the fits are
   d.L = mc.L - mp.L;
   d.b = mc.b - mp.b;
-  FitSums x;  // c's positions at the step, y = 0: sse is then the sum of |d(x)|^2
-  x.n = S.n;
-  x.sx = S.sx;
-  x.sxx = S.sxx;
-  return std::sqrt(d.sse(x) / S.n) / (error_ * std::sqrt(2.0));
+  return difference_ratio(c, static_cast<int>(step), 1, d);
 }
 
 std::pair<int, double> SequenceDates::date_back(const Cluster& c, const std::vector<const Cluster*>& against,
@@ -201,25 +196,19 @@ std::vector<DateChange> SequenceDates::dates() {
   return out;
 }
 
-namespace {
-struct Affine {
-  Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-};
-}  // namespace
 
-double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, const Eigen::Matrix3d& L,
-                                       const Eigen::Vector3d& b) const {
+double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, const Motion& d) const {
   const FitSums& S = c.steps[from];
   if (!(S.n > 0.0)) return 0.0;
-  FitSums x;  // c's positions at frame `from`, relative to that step's centre; y = 0
-  x.n = S.n;
+  FitSums x;  // c's positions at frame `from`, relative to that step's centre; y = 0: sse is then
+  x.n = S.n;  // the sum of |d(x)|^2
   x.sx = S.sx;
   x.sxx = S.sxx;
-  Motion d;  // the difference, on positions relative to the centre of step `from`
-  d.L = L;
-  d.b = L * centres_[from] + b;
   return std::sqrt(d.sse(x) / x.n) / (error_ * std::sqrt(2.0 * steps));
+}
+
+Motion SequenceDates::step_motion(const Cluster& c, int step) const {
+  return fit_motion(c.kind, c.steps[step]).uncentred(centres_[step]);
 }
 
 std::pair<int, double> SequenceDates::parting_start(const Cluster& c, const Cluster& q, int lowest, int end) const {
@@ -228,11 +217,9 @@ std::pair<int, double> SequenceDates::parting_start(const Cluster& c, const Clus
   double most = 0.0;
   Affine Uc, Uq;
   for (int s = end; s >= lowest; --s) {
-    const Motion wc = fit_motion(c.kind, c.steps[s]).uncentred(centres_[s]);
-    const Motion wq = fit_motion(q.kind, q.steps[s]).uncentred(centres_[s]);
-    Uc = Affine{Uc.L * wc.L, Uc.L * wc.b + Uc.b};
-    Uq = Affine{Uq.L * wq.L, Uq.L * wq.b + Uq.b};
-    const double r = difference_ratio(c, s, end - s + 1, Uc.L - Uq.L, Uc.b - Uq.b);
+    Uc = Uc.after(step_motion(c, s));
+    Uq = Uq.after(step_motion(q, s));
+    const double r = difference_ratio(c, s, end - s + 1, centred_difference(Uc, Uq, centres_[s]));
     if (r > most) std::tie(start, most) = std::pair{s, r};
   }
   return {start, most};
@@ -243,12 +230,11 @@ std::pair<int, double> SequenceDates::parting_step(const Cluster& c, const Clust
   if (from < 0 || from >= steps) return {steps, 0.0};
   Affine Tc, Tq;  // composed from frame `from` to frame k + 1
   for (int k = from; k < steps; ++k) {
-    const Motion wc = fit_motion(c.kind, c.steps[k]).uncentred(centres_[k]);
-    const Motion wq = fit_motion(q.kind, q.steps[k]).uncentred(centres_[k]);
-    Tc = Affine{wc.L * Tc.L, wc.L * Tc.b + wc.b};
-    Tq = Affine{wq.L * Tq.L, wq.L * Tq.b + wq.b};
+    Tc = Tc.then(step_motion(c, k));
+    Tq = Tq.then(step_motion(q, k));
     // Parted by step k: from the start of the window ending at k that parts most.
-    if (difference_ratio(c, from, k - from + 1, Tc.L - Tq.L, Tc.b - Tq.b) > limit_) return parting_start(c, q, from, k);
+    if (difference_ratio(c, from, k - from + 1, centred_difference(Tc, Tq, centres_[from])) > limit_)
+      return parting_start(c, q, from, k);
   }
   return {steps, 0.0};
 }

@@ -167,9 +167,12 @@ class SequenceDates {
   // Whether c's own model (its kind's fit at each step) leaves it within the step error over
   // steps from .. end: mean squared residual a vertex at most error^2.
   bool moved_by_own_model(const Cluster& c, int from, int end) const;
-  // RMS over c's vertices at frame `from` of the affine difference (L, b) (input coordinates),
-  // over what `steps` steps' errors add up to (error x sqrt(2 steps)).
-  double difference_ratio(const Cluster& c, int from, int steps, const Eigen::Matrix3d& L, const Eigen::Vector3d& b) const;
+  // RMS over c's vertices at frame `from` of the difference d of two motions (on positions
+  // relative to that step's centre, as centred_difference gives it), over what `steps` steps'
+  // errors add up to (error x sqrt(2 steps)). ratio() is its one step.
+  double difference_ratio(const Cluster& c, int from, int steps, const Motion& d) const;
+  // c's fitted motion of a step, in input coordinates (what composes over the steps).
+  Motion step_motion(const Cluster& c, int step) const;
 
   std::vector<int> labels_;
   std::set<std::pair<int, int>> adjacent_;

@@ -41,9 +41,7 @@ void SequenceMerge::compose(Cluster& c) const {
   c.composed.assign(c.steps.size(), Affine{});
   Affine T;
   for (std::size_t k = 0; k < c.steps.size(); ++k) {
-    const Motion w = fit_motion(c.kind, c.steps[k]).uncentred(step_centres_[k]);
-    T.b = w.L * T.b + w.b;
-    T.L = w.L * T.L;
+    T = T.then(fit_motion(c.kind, c.steps[k]).uncentred(step_centres_[k]));
     c.composed[k] = T;
   }
 }
@@ -52,11 +50,8 @@ double SequenceMerge::ratio(const Cluster& a, const Cluster& b) const {
   const FitSums S = a.frame0 + b.frame0;  // x relative to centre0_, y = 0
   double worst = 0.0;
   for (std::size_t k = 0; k < a.composed.size(); ++k) {
-    // (T_A - T_B)(x) = dL (x - centre0) + dL centre0 + db: its squared norm summed from S.
-    Motion d;
-    d.L = a.composed[k].L - b.composed[k].L;
-    d.b = d.L * centre0_ + a.composed[k].b - b.composed[k].b;
-    const double rms = std::sqrt(d.sse(S) / S.n);
+    // (T_A - T_B)(x), its squared norm summed from S.
+    const double rms = std::sqrt(centred_difference(a.composed[k], b.composed[k], centre0_).sse(S) / S.n);
     worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k + 1))));
   }
   return worst;

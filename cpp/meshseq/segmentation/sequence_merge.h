@@ -50,10 +50,6 @@ class SequenceMerge {
   const std::vector<int>& labels() const { return labels_; }
 
  private:
-  struct Affine {
-    Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  };
   struct Cluster {
     ClusterKind kind;
     int first;

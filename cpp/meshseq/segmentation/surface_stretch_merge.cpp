@@ -29,10 +29,11 @@ SurfaceStretchMerge::SurfaceStretchMerge(const Adjacency& adj, std::vector<int> 
     std::vector<int> both = members[a];
     both.insert(both.end(), members[b].begin(), members[b].end());
     std::sort(both.begin(), both.end());
-    const std::size_t most = SurfaceKinds::kMaxPoints;
-    pairs_.push_back(Pair{a, b, static_cast<double>(members[a].size()), static_cast<double>(members[b].size()),
-                          ClusterSample(members[a], X0, most), ClusterSample(members[b], X0, most),
-                          ClusterSample(both, X0, most)});
+    for (const int id : {a, b})
+      if (!own_.count(id))
+        own_.emplace(id, Own{kind(id), static_cast<double>(members[id].size()),
+                             ClusterSample(members[id], X0, SurfaceKinds::kMaxPoints)});
+    pairs_.push_back(Pair{a, b, ClusterSample(both, X0, SurfaceKinds::kMaxPoints)});
   }
   if (!pairs_.empty()) frames_ = SurfaceKinds::spread_frames(frames);
 }
@@ -42,11 +43,19 @@ void SurfaceStretchMerge::add_frame(const std::vector<Eigen::Vector3d>& Xf, cons
   if (pairs_.empty()) return;
   ++added_;
   const SurfaceQueries surface(mesh);
+  std::vector<Own*> clusters;
+  for (auto& [id, o] : own_) clusters.push_back(&o);
+  parallel_for(clusters.size(), [&](std::size_t i) {
+    Own& o = *clusters[i];
+    const bool stretched = o.kind == ClusterKind::stretched;
+    const auto fit = o.sample.fit_onto(surface, Xf, stretched);
+    o.mse = stretched ? fit.stretch.mse : fit.rigid.mse;
+  });
   parallel_for(pairs_.size(), [&](std::size_t i) {
     Pair& p = pairs_[i];
-    const double a = p.a.fit_onto(surface, Xf, true).stretch.mse;
-    const double b = p.b.fit_onto(surface, Xf, false).rigid.mse;
-    p.own += (p.n_stretched * a + p.n_rigid * b) / (p.n_stretched + p.n_rigid);
+    const Own& a = own_.at(p.stretched);
+    const Own& b = own_.at(p.rigid);
+    p.own += (a.n * a.mse + b.n * b.mse) / (a.n + b.n);
     p.joint += p.both.fit_onto(surface, Xf, true).stretch.mse;
   });
 }

@@ -28,7 +28,8 @@
 // add_frame(Xf, mesh)  Xf: the tracked positions at frame f of the frame-0 vertices, mesh:
 //               frame f's own mesh; for each f of frames(), in order.
 // merge()       the merges (ratio: fit), best first; labels() after them.
-// Memory: three samples of at most SurfaceKinds::kMaxPoints points and two sums a pair.
+// Memory: a sample of at most SurfaceKinds::kMaxPoints points a cluster of a pair (each fitted
+// once a frame, however many pairs it is in) and one a pair, and two sums a pair.
 #pragma once
 #include <map>
 #include <vector>
@@ -53,13 +54,19 @@ class SurfaceStretchMerge {
   const std::vector<int>& labels() const { return labels_; }
 
  private:
+  struct Own {  // a cluster of some pair, fitted by its own model at each frame
+    ClusterKind kind;
+    double n;  // vertices
+    ClusterSample sample;
+    double mse = 0.0;  // at the frame last read
+  };
   struct Pair {
     int stretched, rigid;
-    double n_stretched, n_rigid;  // vertices
-    ClusterSample a, b, both;
+    ClusterSample both;
     double own = 0.0, joint = 0.0;  // summed over the frames: size-weighted own fits, the union's
   };
   std::vector<int> labels_;
+  std::map<int, Own> own_;
   std::vector<Pair> pairs_;
   std::vector<int> frames_;
   int added_ = 0;
