@@ -5,6 +5,7 @@
 // as a matching's are: the turning part's first rings left with the still part's motion.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -100,6 +101,41 @@ TEST_CASE("On the surfaces, a boundary at the joint stays, and a cluster under m
   for (std::size_t f = 0; f < s.frames.size(); ++f) small.add_frame(s.tracked[f], s.frames[f]);
   small.end();
   for (std::size_t v = 0; v < 2 * kAround; ++v) CHECK(small.labels()[v] == 0);
+}
+
+TEST_CASE("On the surfaces, a rigid slice across the joint under min_size is given to its two sides", "[surface]") {
+  // Eight rings about the joint (x from 1.3 to 1.7, four on each side) as a rigid cluster of
+  // their own: its fit is a compromise between still and turning, which each side's own
+  // cluster beats. Its two middle rings lie more than 3 rings from either boundary.
+  const Sequence s = sequence(0);
+  const Adjacency adj(s.m0);
+  std::vector<int> labels = s.truth;
+  std::size_t slice = 0;
+  for (std::size_t v = 0; v < labels.size(); ++v)
+    if (s.m0.V[v].x() > 1.29 && s.m0.V[v].x() < 1.69) labels[v] = 2, ++slice;
+  REQUIRE(slice == 8 * kAround);
+  std::map<int, ClusterKind> kinds = kKinds;
+  kinds[2] = ClusterKind::rigid;
+  SurfaceRelaxation r(adj, labels, kinds, s.m0.V, 3, slice + 1);
+  for (std::size_t f = 0; f < s.frames.size(); ++f) r.add_frame(s.tracked[f], s.frames[f]);
+  r.end();
+  REQUIRE(r.dissolved().size() == 1);
+  CHECK(r.dissolved()[0].cluster == 2);
+  CHECK(r.dissolved()[0].ratio < 1.0);
+  CHECK(std::count(r.labels().begin(), r.labels().end(), 2) == 0);
+  // Each side of the slice went to the cluster of its side (the joint's ring shears).
+  CHECK(wrong(r.labels(), s.truth) <= static_cast<std::size_t>(kAround / 2));
+
+  // With a min_size that its two middle rings meet, nothing takes it below min_size: the costs
+  // alone move most of its outer rings, and the middle ones (no other cluster within 3 rings)
+  // stay.
+  SurfaceRelaxation small_rule(adj, labels, kinds, s.m0.V, 3, 2 * kAround);
+  for (std::size_t f = 0; f < s.frames.size(); ++f) small_rule.add_frame(s.tracked[f], s.frames[f]);
+  small_rule.end();
+  CHECK(small_rule.dissolved().empty());
+  const auto left = std::count(small_rule.labels().begin(), small_rule.labels().end(), 2);
+  CHECK(left >= 2 * kAround);
+  CHECK(left < 3 * kAround);
 }
 
 TEST_CASE("ClusterPoses carries each vertex by its cluster's motion onto the frame's surface", "[surface]") {

@@ -168,6 +168,9 @@ std::string segmentation_json(const Segmenter& seg, const Report& r) {
     o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio)
       << ", \"read\": " << json_string(m.read) << "}";
   });
+  list(o, "dissolved", seg.dissolved(), [&](const Merge& m) {
+    o << "{\"cluster\": " << m.cluster << ", \"into\": " << m.into << ", \"fit\": " << num(m.ratio) << "}";
+  });
   list(o, "dates_over_sequence", seg.date_changes(), [&](const DateChange& c) {
     o << "{\"cluster\": " << c.cluster << ", \"from\": " << frame(c.from) << ", \"to\": " << frame(c.to)
       << ", \"ratio\": " << num(c.ratio) << ", \"traded_with\": ";

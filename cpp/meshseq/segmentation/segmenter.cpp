@@ -542,6 +542,11 @@ void Segmenter::apply_dates(const std::vector<DateChange>& d) {
   std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.frame < b.frame; });
 }
 
+void Segmenter::adopt_surface_labels(const std::vector<int>& labels, const std::vector<Merge>& dissolved) {
+  adopt_labels(labels);
+  dissolved_.insert(dissolved_.end(), dissolved.begin(), dissolved.end());
+}
+
 void Segmenter::begin_refit() {
   old_kinds_.clear();
   for (const auto& c : live_) {

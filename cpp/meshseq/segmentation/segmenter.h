@@ -102,6 +102,9 @@ class Segmenter {
   // which becomes its parent (not one that descends from it); the steps before it are dropped
   // from its record (the refit poses them by the parent's kind).
   void apply_dates(const std::vector<DateChange>& d);
+  // Take the final boundaries on the surfaces (SurfaceRelaxation) with the slices it gave away
+  // whole (each recorded as a merge into the cluster that took most of it).
+  void adopt_surface_labels(const std::vector<int>& labels, const std::vector<Merge>& dissolved);
   // Whether cluster id is `ancestor` or descends from it (by the parents recorded).
   bool descends(int id, int ancestor) const;
   // Refit the recorded per-step motions of the final clusters to their final vertices, at
@@ -117,6 +120,7 @@ class Segmenter {
   const std::vector<MovingPiece>& moving_pieces() const { return moving_pieces_; }
   const std::vector<Merge>& merges() const { return merges_; }
   const std::vector<Merge>& stretch_merges() const { return stretch_merges_; }
+  const std::vector<Merge>& dissolved() const { return dissolved_; }
   const std::vector<KindChange>& kind_changes() const { return kind_changes_; }
   const std::vector<DateChange>& date_changes() const { return date_changes_; }
   double reconstruction_rmse() const;
@@ -159,6 +163,7 @@ class Segmenter {
   std::vector<MovingPiece> moving_pieces_;
   std::vector<Merge> merges_;
   std::vector<Merge> stretch_merges_;
+  std::vector<Merge> dissolved_;
   std::vector<KindChange> kind_changes_;
   std::vector<DateChange> date_changes_;
   int step_ = 0;

@@ -1,6 +1,7 @@
 #include "meshseq/segmentation/surface_relaxation.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "meshseq/matching/projection.h"
@@ -60,6 +61,10 @@ std::size_t SurfaceRelaxation::end() {
   };
   std::vector<int> next = labels_;
   std::vector<int> ball, seen(n, -1);
+  std::vector<int> elsewhere(n, -1);  // the best cluster other than its own near each vertex
+  std::map<int, std::pair<double, double>> costs;  // per cluster: summed costs under its own and the best other
+  dissolved_.clear();
+  gone_.clear();
   for (std::size_t v = 0; v < n; ++v) {
     if (candidates[v].size() < 2) continue;
     // The 2-ring of v, each vertex once (every one is scored: within band + 2 of a boundary).
@@ -79,24 +84,64 @@ std::size_t SurfaceRelaxation::end() {
       for (int u : ball) s += cost(u, id);
       return s;
     };
-    int best = labels_[v];
-    double best_c = summed(best);
+    const double own_c = summed(labels_[v]);
+    int best = labels_[v], other = -1;
+    double best_c = own_c, other_c = std::numeric_limits<double>::infinity();
     for (int id : candidates[v]) {
       if (id == labels_[v]) continue;
       const double c = summed(id);
-      if (c < best_c) {
-        best = id;
-        best_c = c;
+      if (c < other_c) {
+        other = id;
+        other_c = c;
       }
     }
+    if (other_c < best_c) best = other;
     next[v] = best;
+    elsewhere[v] = other;
+    auto& [own_sum, other_sum] = costs[labels_[v]];
+    own_sum += own_c;
+    other_sum += other_c;
   }
-  // The min_cluster rule: a cluster that would end under min_size keeps the vertices it loses.
+  // The min_cluster rule: a cluster that would end under min_size keeps the vertices it loses;
+  // unless its neighbours' motions carry its vertices onto the surfaces better than its own
+  // (summed over its vertices near a boundary): then it is no part but a slice between them.
   if (min_size_ > 0) {
     std::map<int, std::size_t> kept;
     for (std::size_t v = 0; v < n; ++v) ++kept[next[v]];
-    for (std::size_t v = 0; v < n; ++v)
-      if (next[v] != labels_[v] && kept[labels_[v]] < min_size_) next[v] = labels_[v];
+    for (const auto& [id, c] : costs)
+      if (kept[id] < min_size_ && c.second < c.first) gone_.push_back(id);
+    const auto gone = [&](int id) { return std::find(gone_.begin(), gone_.end(), id) != gone_.end(); };
+    for (std::size_t v = 0; v < n; ++v) {
+      if (gone(labels_[v]))
+        next[v] = elsewhere[v] >= 0 && !gone(elsewhere[v]) ? elsewhere[v] : labels_[v];
+      else if (next[v] != labels_[v] && kept[labels_[v]] < min_size_)
+        next[v] = labels_[v];
+    }
+    // What is left of a slice (vertices farther than band rings from its boundaries) takes the
+    // cluster most of its neighbours hold, ring by ring inwards.
+    for (bool grew = !gone_.empty(); grew;) {
+      grew = false;
+      std::vector<int> take = next;
+      for (std::size_t v = 0; v < n; ++v) {
+        if (!gone(next[v])) continue;
+        std::map<int, int> votes;
+        for (int u : adj_.neighbours(static_cast<int>(v)))
+          if (!gone(next[u])) ++votes[next[u]];
+        if (votes.empty()) continue;
+        take[v] = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+        grew = true;
+      }
+      next.swap(take);
+    }
+    // Each slice as a merge into the cluster that took most of it; its ratio: the costs under
+    // the neighbours' motions over those under its own (< 1).
+    for (int id : gone_) {
+      std::map<int, std::size_t> took;
+      for (std::size_t v = 0; v < n; ++v)
+        if (labels_[v] == id) ++took[next[v]];
+      const auto most = std::max_element(took.begin(), took.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+      dissolved_.push_back(Merge{id, most == took.end() ? -1 : most->first, costs[id].second / costs[id].first, "surfaces"});
+    }
   }
   const std::vector<int> changed = changed_labels(labels_, next);
   if (!changed.empty()) reconnect(adj_, next, changed, [](int, const std::vector<int>&) { return true; });

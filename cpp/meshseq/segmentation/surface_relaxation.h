@@ -19,7 +19,11 @@
 // where the cluster is) is left out of the costs of the vertices near that cluster.
 // Then, as SequenceRelaxation does: pieces cut off from their cluster rejoin the neighbour they
 // share most edges with, and a cluster gives no vertex away when that would leave it under
-// min_size (its vertices stay).
+// min_size (its vertices stay). Unless it is a slice across a joint, not a part: summed over its
+// scored vertices, the cost under the best other cluster near each is below the cost under its
+// own. Then it gives all its vertices away, each to that best other cluster, and those farther
+// than `band` rings from its boundaries to the cluster most of their neighbours hold (ring by
+// ring inwards).
 //
 // Construction  adj (frame-0 adjacency, which must outlive the relaxation), labels (final cluster of every frame-0 vertex),
 //               kind_of (cluster id -> kind), X0 (frame-0 positions), band (rings around the
@@ -28,6 +32,8 @@
 //               start), mesh: frame f's own mesh; for any frames after frame 0.
 // end()         reassigns; returns the number of vertices that changed cluster.
 // labels()      the labels, as reassigned by end().
+// dissolved()   the slices end() gave away, each as {cluster, into (the cluster that took most
+//               of it), ratio (the summed costs under the others over those under its own, < 1)}.
 // Memory: per vertex within band + 2 rings of a boundary, a cost per cluster near it.
 #pragma once
 #include <map>
@@ -39,6 +45,7 @@
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
 #include "meshseq/segmentation/cluster_poses.h"
+#include "meshseq/segmentation/sequence_merge.h"
 
 namespace meshseq {
 
@@ -51,6 +58,7 @@ class SurfaceRelaxation {
   void add_frame(const std::vector<Eigen::Vector3d>& Xf, const TriangleMesh& mesh);
   std::size_t end();
   const std::vector<int>& labels() const { return labels_; }
+  const std::vector<Merge>& dissolved() const { return dissolved_; }
 
  private:
   const Adjacency& adj_;
@@ -64,6 +72,8 @@ class SurfaceRelaxation {
   std::vector<int> scored_;
   std::vector<std::vector<std::pair<int, double>>> costs_;
   std::vector<int> slot_;  // vertex -> index in scored_ (-1: not scored)
+  std::vector<int> gone_;         // end(): the clusters given away whole
+  std::vector<Merge> dissolved_;  // and each as a merge
 };
 
 }  // namespace meshseq

@@ -291,7 +291,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     surfaces(SurfaceKinds::spread_frames(seg.steps()),
              [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { r.add_frame(X, mesh); });
     tick("boundaries on the surfaces");
-    if (r.end() > 0) seg.adopt_labels(r.labels());
+    if (r.end() > 0) seg.adopt_surface_labels(r.labels(), r.dissolved());
   }
   // The motions of the final clusters, and the reconstruction figure with them, even when
   // nothing changed here: the clusters of the early steps are not the final ones.
