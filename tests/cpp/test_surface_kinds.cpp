@@ -5,6 +5,7 @@
 // that flattens it does (docs/method.md, "Kinds over the whole sequence").
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -90,12 +91,12 @@ namespace {
 // (shrinks for rate < 0), the tube cut into clusters by `labels` of kinds `kinds`.
 std::vector<KindChange> surface_kinds(double rate, const std::vector<int>& labels,
                                       const std::map<int, ClusterKind>& kinds, int frames = 6, double roughness = 0.0,
-                                      bool still_only = false) {
+                                      bool still_only = false, int from = 0) {
   const TriangleMesh m0 = bumpy_tube();
   SurfaceKinds k(labels, kinds, m0.V, 0.01, frames, still_only);
   REQUIRE(static_cast<int>(k.frames().size()) == frames);  // under kMaxFrames: every frame
   for (int f : k.frames()) {
-    const double s = 1.0 + rate * f;
+    const double s = 1.0 + rate * std::max(0, f - from);  // from frame `from` on
     TriangleMesh mf = m0;
     std::vector<Eigen::Vector3d> tracked(m0.V.size());
     for (std::size_t v = 0; v < m0.V.size(); ++v) {
@@ -104,7 +105,7 @@ std::vector<KindChange> surface_kinds(double rate, const std::vector<int>& label
       // radially, differently at every vertex and frame.
       const Eigen::Vector3d radial(0.0, mf.V[v].y(), mf.V[v].z());
       mf.V[v] += roughness * std::sin(12.9898 * static_cast<double>(v) + 78.233 * f) * radial.normalized();
-      tracked[v] = stretched(m0.V[v], 1.0 + 0.5 * rate * f);  // half the stretch
+      tracked[v] = stretched(m0.V[v], 1.0 + 0.5 * (s - 1.0));  // half the stretch
     }
     k.add_frame(tracked, mf);
   }
@@ -134,6 +135,20 @@ TEST_CASE("A growing part the tracking follows by half is stretched on the surfa
   CHECK(changes[0].cluster == 1);
   CHECK(changes[0].to == ClusterKind::stretched);
   CHECK(changes[0].ratio < 0.05);
+}
+
+TEST_CASE("A part that grows only over the last frames is stretched on rough surfaces: the frames at rest do not count",
+          "[surface]") {
+  // Twelve frames of rough surfaces, the middle part growing from frame 9: at frames 1-8 both
+  // fits lie on the roughness alike. Summed over all twelve (before the kind was read only at the
+  // frames where the cluster moved) they kept it rigid; read at the four it moved, 0.09.
+  std::vector<int> labels;
+  for (const auto& v : bumpy_tube().V) labels.push_back(part_of(v));
+  const auto changes = surface_kinds(0.08, labels, {{0, ClusterKind::static_}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}},
+                                     12, 0.008, false, 8);
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].to == ClusterKind::stretched);
 }
 
 TEST_CASE("A shrinking part is not read as stretched on the surfaces (a collapse would look the same)", "[surface]") {

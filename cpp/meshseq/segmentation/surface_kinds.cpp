@@ -64,8 +64,12 @@ void SurfaceKinds::add(Tally& t, const SurfaceQueries& surface, const std::vecto
   }
   const SurfaceFit stretch = t.sample.fit_stretch_onto(surface, t.sample.tracked_sums(Xf), rigid);
   const double fitted = std::min(by_rigid, stretch.distances.empty() ? rest : median_square(stretch.distances));
-  if (rest > 4.0 * fitted) t.moves = true;
+  const bool moved_here = rest > 4.0 * fitted;
+  if (moved_here) t.moves = true;
   if (fitted > 0.0) t.still = std::max(t.still, rest / fitted);
+  // The kind is read at the frames where the cluster has moved: at the others both fits lie on
+  // the noise alike, and their sums would only pull the ratio towards 1.
+  if (!moved_here) return;
   // What the stretch adds to a rigid motion: the RMS of (s - 1) (x - c) . a.
   const double s = stretch.motion.s;
   double sum = 0.0;

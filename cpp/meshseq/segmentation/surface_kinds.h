@@ -10,7 +10,9 @@
 // triangles, the rigid motion and the uniaxial stretch are fitted (fit_onto_surface; the rigid
 // one from the rigid fit to the tracked positions at f, the stretch from the tracked stretch and
 // from the rigid result, the better kept), so the tracking only gives the start. The cluster is
-// stretched when, over the frames,
+// stretched when, over the frames at which it has moved (the better fit 4 x closer than rest, as
+// below: at the others both fits lie on the noise alike, and summing them would pull the ratio
+// towards 1),
 //   - the stretch explains the surfaces: its squared distance to them summed over the frames is
 //     at most a quarter of the rigid fit's (the steps' model selection, as in SequenceKinds);
 //   - it grows: s > 1 at the frame where s is furthest from 1, and at no frame is the stretch
