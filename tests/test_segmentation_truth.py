@@ -52,6 +52,22 @@ def test_start_frames_follow_the_generator():
         assert majority_cluster(result, seq, part)["first_frame"] == start, f"part {part}"
 
 
+def test_parts_that_bend_before_the_stretch_starts_keep_the_still_part_static_from_frame_0():
+    """The far parts bend from step 5, the stretched part and its neighbour start at step 7: the
+    steps left the moving side with the cluster of frame 0 and cut the still part off a step
+    late. Every start frame is exact, the still part's 0 (it was 7, the stretched part's 0)."""
+    seq = synthetic.articulated_tube(frames=12, parts=6, vertices=2000, stretch_start=7, rotate_start=8,
+                                     bend_start=5, stretch_rate=0.05, angle_step=np.radians(10.6), relief=0.14,
+                                     seed=531)
+    assert seq.starts == [0, 7, 7, 5, 7, 9]
+    result = meshseq.segment(seq.frames)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        c = majority_cluster(result, seq, part)
+        assert c["kind"] == kind, f"part {part}"
+        assert c["first_frame"] == start, f"part {part}: start frame"
+
+
 def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
     """Six parts under noise of 0.05 %: part 2 starts turning at step 2 with the parts beyond it,
     inside a cluster that also holds a slice of the stretched part; it is cut off at step 4, and

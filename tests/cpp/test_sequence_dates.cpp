@@ -294,6 +294,28 @@ TEST_CASE("A still part cut from the moving cluster of frame 0 it moved with tak
   CHECK(d.dates().empty());
 }
 
+TEST_CASE("A still part cut a step after the two parted takes the place of frame 0's cluster too", "[dates]") {
+  // The moving side turns from step 2, the steps cut the still side off at step 3 (a cut comes
+  // once the parting passes T_transf). The two had moved alike before step 2: they trade, and the
+  // moving side, which now carries the cut's step, is dated back to 2.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels;
+  SequenceDates d = still_cut(m, 2, 3, true, labels);
+  const auto trades = d.still_roots();
+  REQUIRE(trades.size() == 1);
+  CHECK(trades[0] == std::make_pair(1, 0));
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(d.labels()[v] == (m.V[v].x() <= 4 ? 0 : 1));
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].cluster == 1);
+  CHECK(changes[0].from == 3);
+  CHECK(changes[0].to == 2);
+
+  // Cut at step 3 from a root that moved from step 0: it was never still, no trade.
+  SequenceDates moved = still_cut(m, 0, 3, true, labels);
+  CHECK(moved.still_roots().empty());
+}
+
 TEST_CASE("A still part cut from a cluster of frame 0 that moved before the cut keeps its own id", "[dates]") {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels;

@@ -129,10 +129,15 @@ std::vector<std::pair<int, int>> SequenceDates::still_roots() {
       continue;
     }
     if (p->first == id || p->second.parent >= 0 || p->second.kind == ClusterKind::static_) continue;
-    // The root moved as the still side did (within the limit) at every step before the cut.
+    // The root moved as the still side did (within the limit) at every step before the two
+    // parted: the cut's step, or the earliest of the steps just before it at which they had
+    // already parted (a step cuts once the parting passes T_transf, which may be a step late).
+    // A root that parted from step 0 on was never still.
+    int parted = std::min<int>(c.first, static_cast<int>(c.steps.size()));
+    while (parted > 0 && ratio(p->second, c, static_cast<std::size_t>(parted - 1)) > limit_) --parted;
+    if (parted == 0) continue;
     bool alike = true;
-    for (int j = 0; j < c.first && j < static_cast<int>(c.steps.size()) && alike; ++j)
-      alike = !(ratio(p->second, c, static_cast<std::size_t>(j)) > limit_);
+    for (int j = 0; j < parted && alike; ++j) alike = !(ratio(p->second, c, static_cast<std::size_t>(j)) > limit_);
     if (!alike) continue;
     trade(id, c.parent);
     out.emplace_back(id, c.parent);

@@ -53,7 +53,9 @@
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // still_roots() before dates(): a still cluster (final kind static) cut at step j >= 1 from
 //               the cluster of frame 0 (no parent), which moves, where the two moved alike (r
-//               within the limit) at every step before j: at frame 0 nothing moves, and the still
+//               within the limit) at every step before they parted (j, or the first of the steps
+//               just before j at which r was already over the limit; not when that walk reaches
+//               step 0): at frame 0 nothing moves, and the still
 //               side is the one that went on as it was; the side that changed is the moving one.
 //               The two trade vertices and kinds (the root is then the still part, from step 0;
 //               the moving side carries the cut's step and is dated as any child). Returns the
