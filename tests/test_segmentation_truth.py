@@ -68,6 +68,20 @@ def test_parts_that_bend_before_the_stretch_starts_keep_the_still_part_static_fr
         assert c["first_frame"] == start, f"part {part}: start frame"
 
 
+def test_the_still_side_of_a_split_stretched_cluster_is_static():
+    """The stretched part starts at step 6 of 8, inside the still cluster of frame 0, which the
+    steps then call stretched; the whole-sequence split cuts it off, and the side left, the
+    still part, kept the stretched kind. It is static now, every other part of its kind."""
+    seq = synthetic.articulated_tube(frames=8, parts=6, vertices=2000, stretch_start=6, rotate_start=2,
+                                     bend_start=2, stretch_rate=0.0664, angle_step=0.124, relief=0.223, seed=103)
+    result = meshseq.segment(seq.frames)
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        c = majority_cluster(result, seq, part)
+        assert c["kind"] == kind, f"part {part}"
+        assert c["first_frame"] == start, f"part {part}: start frame"
+
+
 def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
     """Six parts under noise of 0.05 %: part 2 starts turning at step 2 with the parts beyond it,
     inside a cluster that also holds a slice of the stretched part; it is cut off at step 4, and

@@ -121,3 +121,67 @@ TEST_CASE("Averaged within its cluster, a stretch shows through each vertex's ow
     CHECK(exact[0].ratio == Approx(0.0).margin(1e-9));
   }
 }
+
+namespace {
+// The 40 x 6 strip, both halves labelled rigid, every vertex off by Gaussian error sigma at every
+// frame: the near half (x <= 20) turns from frame 1, the far half stays put until frame `from`
+// and then stretches along x about x = 20 by 4 % a frame, up to frame 12.
+std::vector<KindChange> kinds_of_late_stretch(double sigma, int from, double t_static) {
+  const TriangleMesh m = test::grid(40, 6);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 20 ? 0 : 1;
+  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, t_static);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> error(0.0, sigma);
+  for (int f = 1; f <= 12; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() > 20) x.x() = 20 + (1 + 0.04 * std::max(0, f - from)) * (x.x() - 20);
+      else x = R * x;
+      x += Eigen::Vector3d(error(rng), error(rng), error(rng));
+    }
+    k.add_frame(X);
+  }
+  return k.changes();
+}
+}  // namespace
+
+TEST_CASE("A part that stretches over the last frames only is stretched: the frames it rests do not count", "[kinds]") {
+  // Resting until frame 9, its fits at frames 1-9 lie on the error alike; summed in (as with
+  // t_static 0, which reads every frame) they keep the ratio over a quarter.
+  const auto every = kinds_of_late_stretch(0.1, 9, 0.0);
+  CHECK(every.empty());
+  // Read at the frames where it moved by over t_static (three times the error), it is stretched.
+  const auto moving = kinds_of_late_stretch(0.1, 9, 0.3);
+  REQUIRE(moving.size() == 1);
+  CHECK(moving[0].cluster == 1);
+  CHECK(moving[0].to == ClusterKind::stretched);
+  CHECK(moving[0].ratio < 0.25);
+}
+
+TEST_CASE("With stretched_too, a stretched cluster that never moves is static; one that stretches is left", "[kinds]") {
+  // The strip's near half still, labelled stretched (as a split leaves its parent's kind on a
+  // still side); the far half stretching, labelled stretched.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 6 ? 0 : 1;
+  const std::map<int, ClusterKind> kinds = {{0, ClusterKind::stretched}, {1, ClusterKind::stretched}};
+  for (bool too : {false, true}) {
+    SequenceKinds k(labels, kinds, m.V, 0.05, 0.01, nullptr, too);
+    for (int f = 1; f <= 6; ++f) {
+      std::vector<Eigen::Vector3d> X = m.V;
+      for (auto& x : X)
+        if (x.x() > 6) x.x() = 6 + (1 + 0.03 * f) * (x.x() - 6);
+      k.add_frame(X);
+    }
+    const auto changes = k.changes();
+    if (!too) {
+      CHECK(changes.empty());
+      continue;
+    }
+    REQUIRE(changes.size() == 1);
+    CHECK(changes[0].cluster == 0);
+    CHECK(changes[0].to == ClusterKind::static_);
+  }
+}

@@ -16,8 +16,11 @@
 // later frame the stretch has added up. So for every rigid cluster the rigid and the stretch
 // model (its kind's models, as the steps fit them) are fitted from frame 0 to every frame f,
 // and the cluster is stretched when, as the steps' own test asks but over the sequence,
-//   - the stretch explains the motion: its squared residual summed over the frames is at most
-//     a quarter of the rigid fit's (the steps' model selection: half the RMS);
+//   - the stretch explains the motion: its squared residual summed over the frames at which
+//     the cluster has moved (its rigid fit moves it by more than t_static; every frame when
+//     t_static is 0) is at most a quarter of the rigid fit's (the steps' model selection: half
+//     the RMS). At a frame before it moves both fits lie on the noise alike, and summing them
+//     would pull the ratio towards 1 (a part that stretches only over the last frames);
 //   - the rigid model does not: its RMS residual exceeds t_transf at some frame.
 // The stretch is not also asked to fit within t_transf at every frame: before the relaxation a
 // cluster still holds a few vertices of its neighbour, which the stretch cannot follow late in
@@ -38,7 +41,9 @@
 // Construction  labels (final cluster of every frame-0 vertex), kind_of (cluster id -> kind),
 //               X0 (frame-0 positions), t_transf and t_static (input units; t_static 0: no
 //               cluster is found static), adj (frame 0's adjacency: the stretch test on
-//               positions averaged within clusters, for a registered sequence; null: as they are).
+//               positions averaged within clusters, for a registered sequence; null: as they are),
+//               stretched_too: the stretched clusters are tested too, for stillness only (after
+//               a split, whose parent keeps its kind on the side that may be still).
 // add_frame(Xf)  the positions at frame f (f = 1 .. N-1, any order) of the frame-0 vertices.
 // changes()     the rigid clusters found static, with their ratio (largest RMS displacement of
 //               the rigid fit from frame 0, over t_static; < 1), and those found stretched, with
@@ -71,7 +76,7 @@ class SequenceKinds {
 
   SequenceKinds(std::vector<int> labels, const std::map<int, ClusterKind>& kind_of,
                 const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static = 0.0,
-                const Adjacency* adj = nullptr);
+                const Adjacency* adj = nullptr, bool stretched_too = false);
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   std::vector<KindChange> changes() const;
 
@@ -82,6 +87,7 @@ class SequenceKinds {
     bool rigid_off = false;             // the rigid fit's RMS residual above t_transf at a frame
     double moved = 0.0;                 // largest RMS displacement of the rigid fit from frame 0
     FitSums at_rest;                    // x: frame-0 positions (centred), y: 0
+    bool stretched = false;             // a stretched cluster (stretched_too): the static test only
   };
   // The mean over the neighbourhood of every vertex of the rigid clusters (itself first).
   Eigen::Vector3d averaged(const std::vector<Eigen::Vector3d>& X, std::size_t v) const;
@@ -93,7 +99,7 @@ class SequenceKinds {
   double t_transf_;
   double t_static_;
   int frames_ = 0;
-  std::map<int, Tally> tally_;  // the rigid clusters
+  std::map<int, Tally> tally_;  // the rigid clusters (and the stretched ones, stretched_too)
 };
 
 }  // namespace meshseq

@@ -258,6 +258,22 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
   }
   if (!splits.empty()) surface_kinds(false);
+  // A dynamic mesh's clusters after a split, for stillness: the parent keeps its kind on the side
+  // the piece left, which may be still (a stretched cluster of a still part and the part that
+  // stretches, split between the two). Stretched clusters are tested too.
+  if (!splits.empty() && !registered) {
+    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, p.t_static, nullptr, true);
+    positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
+    tick("kinds");
+    std::vector<KindChange> still;
+    for (const auto& c : k.changes())
+      if (c.to == ClusterKind::static_) still.push_back(c);
+    if (!still.empty()) {
+      seg.apply_kinds(still);
+      relax();
+      merge();
+    }
+  }
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
