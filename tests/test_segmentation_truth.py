@@ -7,14 +7,19 @@ from conftest import NOISY, majority_cluster
 from meshseq import synthetic
 
 
-def test_clean_sequence_matches_truth(clean_sequence):
-    seq = clean_sequence
+def assert_exact(seq) -> None:
+    """A clean dynamic sequence against its truth: ARI >= 0.95, every part's cluster of its kind
+    and from its start frame."""
     result = meshseq.segment(seq.frames)
     assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
     for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
         c = majority_cluster(result, seq, part)
         assert c["kind"] == kind, f"part {part}"
         assert c["first_frame"] == start, f"part {part}: start frame"
+
+
+def test_clean_sequence_matches_truth(clean_sequence):
+    assert_exact(clean_sequence)
 
 
 def test_noisy_sequences_agree_with_truth():
@@ -60,12 +65,7 @@ def test_parts_that_bend_before_the_stretch_starts_keep_the_still_part_static_fr
                                      bend_start=5, stretch_rate=0.05, angle_step=np.radians(10.6), relief=0.14,
                                      seed=531)
     assert seq.starts == [0, 7, 7, 5, 7, 9]
-    result = meshseq.segment(seq.frames)
-    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
-    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
-        c = majority_cluster(result, seq, part)
-        assert c["kind"] == kind, f"part {part}"
-        assert c["first_frame"] == start, f"part {part}: start frame"
+    assert_exact(seq)
 
 
 def test_the_still_side_of_a_split_stretched_cluster_is_static():
@@ -74,12 +74,7 @@ def test_the_still_side_of_a_split_stretched_cluster_is_static():
     still part, kept the stretched kind. It is static now, every other part of its kind."""
     seq = synthetic.articulated_tube(frames=8, parts=6, vertices=2000, stretch_start=6, rotate_start=2,
                                      bend_start=2, stretch_rate=0.0664, angle_step=0.124, relief=0.223, seed=103)
-    result = meshseq.segment(seq.frames)
-    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.95
-    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
-        c = majority_cluster(result, seq, part)
-        assert c["kind"] == kind, f"part {part}"
-        assert c["first_frame"] == start, f"part {part}: start frame"
+    assert_exact(seq)
 
 
 def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():

@@ -279,6 +279,14 @@ SequenceDates still_cut(const TriangleMesh& m, int moves, int cut, bool root_fin
   });
   return d;
 }
+
+// still_roots() traded the two: the still side (x <= 4) is the root, 0, the moving side 1.
+void check_still_side_took_root(SequenceDates& d, const TriangleMesh& m) {
+  const auto trades = d.still_roots();
+  REQUIRE(trades.size() == 1);
+  CHECK(trades[0] == std::make_pair(1, 0));
+  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(d.labels()[v] == (m.V[v].x() <= 4 ? 0 : 1));
+}
 }  // namespace
 
 TEST_CASE("A still part cut from the moving cluster of frame 0 it moved with takes its place", "[dates]") {
@@ -287,10 +295,7 @@ TEST_CASE("A still part cut from the moving cluster of frame 0 it moved with tak
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels;
   SequenceDates d = still_cut(m, 2, 2, true, labels);
-  const auto trades = d.still_roots();
-  REQUIRE(trades.size() == 1);
-  CHECK(trades[0] == std::make_pair(1, 0));
-  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(d.labels()[v] == (m.V[v].x() <= 4 ? 0 : 1));
+  check_still_side_took_root(d, m);
   CHECK(d.dates().empty());
 }
 
@@ -301,10 +306,7 @@ TEST_CASE("A still part cut a step after the two parted takes the place of frame
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels;
   SequenceDates d = still_cut(m, 2, 3, true, labels);
-  const auto trades = d.still_roots();
-  REQUIRE(trades.size() == 1);
-  CHECK(trades[0] == std::make_pair(1, 0));
-  for (std::size_t v = 0; v < m.V.size(); ++v) CHECK(d.labels()[v] == (m.V[v].x() <= 4 ? 0 : 1));
+  check_still_side_took_root(d, m);
   const auto changes = d.dates();
   REQUIRE(changes.size() == 1);
   CHECK(changes[0].cluster == 1);

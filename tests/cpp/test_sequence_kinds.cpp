@@ -4,6 +4,7 @@
 // that only translates, stay rigid.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -78,29 +79,42 @@ TEST_CASE("A cluster that moves by t_static or more at one frame stays rigid", "
 
 namespace {
 // A strip 40 x 6 in two rigid clusters: the far one (x > 20) stretches along x about x = 20 by
-// 2 % a frame, the near one turns about z. Every position carries an error of its own (Gaussian,
-// sigma per coordinate, fixed seed), as the tracking's nearest-vertex snapping gives a
-// registered sequence's vertices. adjacency: fit on positions averaged within the clusters.
-std::vector<KindChange> kinds_of_jittered_stretch(double sigma, bool adjacency) {
+// `rate` a frame from frame `from` on, the near one turns about z, over `frames` frames. Every
+// position carries an error of its own (Gaussian, sigma per coordinate, seed `seed`), as the
+// tracking's nearest-vertex snapping gives a registered sequence's vertices. adjacency: fit on
+// positions averaged within the clusters; t_static: SequenceKinds' (0: every frame read).
+struct JitteredStretch {
+  double sigma;
+  bool adjacency = false;
+  int frames = 6;
+  double rate = 0.02;
+  int from = 0;
+  double t_static = 0.0;
+  unsigned seed = 7;
+};
+std::vector<KindChange> kinds_of(const JitteredStretch& s) {
   const TriangleMesh m = test::grid(40, 6);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 20 ? 0 : 1;
   const Adjacency adj(m.V.size(), m.F);
-  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, 0.0,
-                  adjacency ? &adj : nullptr);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> error(0.0, sigma);
-  for (int f = 1; f <= 6; ++f) {
+  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, s.t_static,
+                  s.adjacency ? &adj : nullptr);
+  std::mt19937 rng(s.seed);
+  std::normal_distribution<double> error(0.0, s.sigma);
+  for (int f = 1; f <= s.frames; ++f) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     std::vector<Eigen::Vector3d> X = m.V;
     for (auto& x : X) {
-      if (x.x() > 20) x.x() = 20 + (1 + 0.02 * f) * (x.x() - 20);
+      if (x.x() > 20) x.x() = 20 + (1 + s.rate * std::max(0, f - s.from)) * (x.x() - 20);
       else x = R * x;
       x += Eigen::Vector3d(error(rng), error(rng), error(rng));
     }
     k.add_frame(X);
   }
   return k.changes();
+}
+std::vector<KindChange> kinds_of_jittered_stretch(double sigma, bool adjacency) {
+  return kinds_of(JitteredStretch{sigma, adjacency});
 }
 }  // namespace
 
@@ -122,38 +136,14 @@ TEST_CASE("Averaged within its cluster, a stretch shows through each vertex's ow
   }
 }
 
-namespace {
-// The 40 x 6 strip, both halves labelled rigid, every vertex off by Gaussian error sigma at every
-// frame: the near half (x <= 20) turns from frame 1, the far half stays put until frame `from`
-// and then stretches along x about x = 20 by 4 % a frame, up to frame 12.
-std::vector<KindChange> kinds_of_late_stretch(double sigma, int from, double t_static) {
-  const TriangleMesh m = test::grid(40, 6);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 20 ? 0 : 1;
-  SequenceKinds k(labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 0.05, t_static);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> error(0.0, sigma);
-  for (int f = 1; f <= 12; ++f) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X) {
-      if (x.x() > 20) x.x() = 20 + (1 + 0.04 * std::max(0, f - from)) * (x.x() - 20);
-      else x = R * x;
-      x += Eigen::Vector3d(error(rng), error(rng), error(rng));
-    }
-    k.add_frame(X);
-  }
-  return k.changes();
-}
-}  // namespace
-
 TEST_CASE("A part that stretches over the last frames only is stretched: the frames it rests do not count", "[kinds]") {
+  // The strip over 12 frames, its far half at rest until frame 9, then stretching by 4 % a frame.
   // Resting until frame 9, its fits at frames 1-9 lie on the error alike; summed in (as with
   // t_static 0, which reads every frame) they keep the ratio over a quarter.
-  const auto every = kinds_of_late_stretch(0.1, 9, 0.0);
+  const auto every = kinds_of(JitteredStretch{0.1, false, 12, 0.04, 9, 0.0, 11});
   CHECK(every.empty());
   // Read at the frames where it moved by over t_static (three times the error), it is stretched.
-  const auto moving = kinds_of_late_stretch(0.1, 9, 0.3);
+  const auto moving = kinds_of(JitteredStretch{0.1, false, 12, 0.04, 9, 0.3, 11});
   REQUIRE(moving.size() == 1);
   CHECK(moving[0].cluster == 1);
   CHECK(moving[0].to == ClusterKind::stretched);
