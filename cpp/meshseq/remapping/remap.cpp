@@ -10,19 +10,6 @@
 
 namespace meshseq {
 
-namespace {
-// The most frequent label of a multiset; ties go to the smallest label.
-int majority(std::map<int, int>& counts) {
-  int best = -1, best_n = 0;
-  for (const auto& [label, n] : counts)
-    if (n > best_n) {
-      best = label;
-      best_n = n;
-    }
-  return best;
-}
-}  // namespace
-
 std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>& tracked,
                               const std::vector<int>& labels0, RemapStats* stats, std::size_t min_piece) {
   if (tracked.size() != labels0.size()) throw std::invalid_argument("remap: tracked and labels differ in length");
@@ -44,35 +31,7 @@ std::vector<int> remap_labels(const TriangleMesh& frame, const std::vector<int>&
   // Region growing on frame i's own mesh, one wave at a time so that the order of the
   // vertices does not bias the vote.
   const Adjacency adj(frame);
-  std::vector<int> wave;
-  for (std::size_t b = 0; b < n; ++b)
-    if (label[b] < 0)
-      for (int u : adj.neighbours(static_cast<int>(b)))
-        if (label[u] >= 0) {
-          wave.push_back(static_cast<int>(b));
-          break;
-        }
-  std::vector<char> queued(n, 0);
-  while (!wave.empty()) {
-    std::vector<std::pair<int, int>> decided;
-    for (int b : wave) {
-      std::map<int, int> counts;
-      for (int u : adj.neighbours(b))
-        if (label[u] >= 0) ++counts[label[u]];
-      if (!counts.empty()) decided.emplace_back(b, majority(counts));
-    }
-    std::vector<int> next;
-    for (const auto& [b, l] : decided) label[b] = l;
-    st.voted += decided.size();
-    for (const auto& [b, l] : decided)
-      for (int u : adj.neighbours(b))
-        if (label[u] < 0 && !queued[u]) {
-          queued[u] = 1;
-          next.push_back(u);
-        }
-    for (int u : next) queued[u] = 0;
-    wave.swap(next);
-  }
+  st.voted = grow_labels(adj, label);
   // Components with no labelled vertex: the nearest labelled vertex.
   std::vector<Eigen::Vector3d> labelled_pts, orphans;
   std::vector<int> labelled_ids, orphan_ids;

@@ -25,12 +25,55 @@ void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<
         for (int u : adj.neighbours(v))
           if (label[u] >= 0 && label[u] != s && allowed(label[u], comps[k])) ++shared[label[u]];
       if (shared.empty()) continue;
-      const int to = std::max_element(shared.begin(), shared.end(),
-                                      [](const auto& a, const auto& b) { return a.second < b.second; })
-                         ->first;
+      const int to = majority(shared);
       for (int v : comps[k]) label[v] = to;
     }
   }
+}
+
+int majority(const std::map<int, int>& counts) {
+  int best = -1, best_n = 0;
+  for (const auto& [label, n] : counts)
+    if (n > best_n) {
+      best = label;
+      best_n = n;
+    }
+  return best;
+}
+
+std::size_t grow_labels(const Adjacency& adj, std::vector<int>& label) {
+  const std::size_t n = label.size();
+  std::vector<int> wave;
+  for (std::size_t b = 0; b < n; ++b)
+    if (label[b] < 0)
+      for (int u : adj.neighbours(static_cast<int>(b)))
+        if (label[u] >= 0) {
+          wave.push_back(static_cast<int>(b));
+          break;
+        }
+  std::size_t grown = 0;
+  std::vector<char> queued(n, 0);
+  while (!wave.empty()) {
+    std::vector<std::pair<int, int>> decided;
+    for (int b : wave) {
+      std::map<int, int> counts;
+      for (int u : adj.neighbours(b))
+        if (label[u] >= 0) ++counts[label[u]];
+      if (!counts.empty()) decided.emplace_back(b, majority(counts));
+    }
+    std::vector<int> next;
+    for (const auto& [b, l] : decided) label[b] = l;
+    grown += decided.size();
+    for (const auto& [b, l] : decided)
+      for (int u : adj.neighbours(b))
+        if (label[u] < 0 && !queued[u]) {
+          queued[u] = 1;
+          next.push_back(u);
+        }
+    for (int u : next) queued[u] = 0;
+    wave.swap(next);
+  }
+  return grown;
 }
 
 std::vector<int> changed_labels(const std::vector<int>& before, const std::vector<int>& after) {

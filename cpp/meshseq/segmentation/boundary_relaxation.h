@@ -17,6 +17,8 @@
 #include <functional>
 #include <vector>
 
+#include <map>
+
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
 
@@ -30,6 +32,15 @@ std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vec
 // cluster they share most edges with, among those allowed(cluster, piece) accepts.
 void reconnect(const Adjacency& adj, std::vector<int>& label, const std::vector<int>& clusters,
                const std::function<bool(int, const std::vector<int>&)>& allowed);
+
+// The most frequent label of a multiset (label -> count); ties go to the smallest label; -1 when
+// empty.
+int majority(const std::map<int, int>& counts);
+
+// Vertices labelled -1 take the label most frequent among their labelled neighbours, in waves
+// (region growing: every vertex of a wave decides on the labels before it, so that the order of
+// the vertices does not bias the vote), until no vertex can take one. Returns how many did.
+std::size_t grow_labels(const Adjacency& adj, std::vector<int>& label);
 
 // The labels, ascending and each once, that a vertex left or took between before and after.
 std::vector<int> changed_labels(const std::vector<int>& before, const std::vector<int>& after);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "meshseq/matching/projection.h"
@@ -64,7 +65,6 @@ std::size_t SurfaceRelaxation::end() {
   std::vector<int> elsewhere(n, -1);  // the best cluster other than its own near each vertex
   std::map<int, std::pair<double, double>> costs;  // per cluster: summed costs under its own and the best other
   dissolved_.clear();
-  gone_.clear();
   for (std::size_t v = 0; v < n; ++v) {
     if (candidates[v].size() < 2) continue;
     // The 2-ring of v, each vertex once (every one is scored: within band + 2 of a boundary).
@@ -108,39 +108,33 @@ std::size_t SurfaceRelaxation::end() {
   if (min_size_ > 0) {
     std::map<int, std::size_t> kept;
     for (std::size_t v = 0; v < n; ++v) ++kept[next[v]];
+    std::set<int> gone;
     for (const auto& [id, c] : costs)
-      if (kept[id] < min_size_ && c.second < c.first) gone_.push_back(id);
-    const auto gone = [&](int id) { return std::find(gone_.begin(), gone_.end(), id) != gone_.end(); };
+      if (kept[id] < min_size_ && c.second < c.first) gone.insert(id);
     for (std::size_t v = 0; v < n; ++v) {
-      if (gone(labels_[v]))
-        next[v] = elsewhere[v] >= 0 && !gone(elsewhere[v]) ? elsewhere[v] : labels_[v];
+      if (gone.count(labels_[v]))
+        next[v] = elsewhere[v] >= 0 && !gone.count(elsewhere[v]) ? elsewhere[v] : labels_[v];
       else if (next[v] != labels_[v] && kept[labels_[v]] < min_size_)
         next[v] = labels_[v];
     }
-    // What is left of a slice (vertices farther than band rings from its boundaries) takes the
-    // cluster most of its neighbours hold, ring by ring inwards.
-    for (bool grew = !gone_.empty(); grew;) {
-      grew = false;
-      std::vector<int> take = next;
-      for (std::size_t v = 0; v < n; ++v) {
-        if (!gone(next[v])) continue;
-        std::map<int, int> votes;
-        for (int u : adj_.neighbours(static_cast<int>(v)))
-          if (!gone(next[u])) ++votes[next[u]];
-        if (votes.empty()) continue;
-        take[v] = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
-        grew = true;
-      }
-      next.swap(take);
+    // What is left of a slice (its vertices farther than band rings from its boundaries, and any
+    // vertex the costs gave it) takes the cluster most of its neighbours hold, ring by ring
+    // inwards; one with no neighbour to take it from stays as it was.
+    if (!gone.empty()) {
+      const std::vector<int> left = next;
+      for (int& l : next)
+        if (gone.count(l)) l = -1;
+      grow_labels(adj_, next);
+      for (std::size_t v = 0; v < n; ++v)
+        if (next[v] < 0) next[v] = left[v];
     }
     // Each slice as a merge into the cluster that took most of it; its ratio: the costs under
     // the neighbours' motions over those under its own (< 1).
-    for (int id : gone_) {
-      std::map<int, std::size_t> took;
+    for (int id : gone) {
+      std::map<int, int> took;
       for (std::size_t v = 0; v < n; ++v)
         if (labels_[v] == id) ++took[next[v]];
-      const auto most = std::max_element(took.begin(), took.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-      dissolved_.push_back(Merge{id, most == took.end() ? -1 : most->first, costs[id].second / costs[id].first, "surfaces"});
+      dissolved_.push_back(Merge{id, majority(took), costs[id].second / costs[id].first, "surfaces"});
     }
   }
   const std::vector<int> changed = changed_labels(labels_, next);

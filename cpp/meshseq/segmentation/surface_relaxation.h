@@ -72,8 +72,7 @@ class SurfaceRelaxation {
   std::vector<int> scored_;
   std::vector<std::vector<std::pair<int, double>>> costs_;
   std::vector<int> slot_;  // vertex -> index in scored_ (-1: not scored)
-  std::vector<int> gone_;         // end(): the clusters given away whole
-  std::vector<Merge> dissolved_;  // and each as a merge
+  std::vector<Merge> dissolved_;  // end(): the clusters given away whole, each as a merge
 };
 
 }  // namespace meshseq
