@@ -150,15 +150,15 @@ TEST_CASE("A part that stretches over the last frames only is stretched: the fra
   CHECK(moving[0].ratio < 0.25);
 }
 
-TEST_CASE("With stretched_too, a stretched cluster that never moves is static; one that stretches is left", "[kinds]") {
+TEST_CASE("With still_only, a stretched cluster that never moves is static; one that stretches is left", "[kinds]") {
   // The strip's near half still, labelled stretched (as a split leaves its parent's kind on a
   // still side); the far half stretching, labelled stretched.
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 6 ? 0 : 1;
   const std::map<int, ClusterKind> kinds = {{0, ClusterKind::stretched}, {1, ClusterKind::stretched}};
-  for (bool too : {false, true}) {
-    SequenceKinds k(labels, kinds, m.V, 0.05, 0.01, nullptr, too);
+  for (bool still_only : {false, true}) {
+    SequenceKinds k(labels, kinds, m.V, 0.05, 0.01, nullptr, still_only);
     for (int f = 1; f <= 6; ++f) {
       std::vector<Eigen::Vector3d> X = m.V;
       for (auto& x : X)
@@ -166,7 +166,7 @@ TEST_CASE("With stretched_too, a stretched cluster that never moves is static; o
       k.add_frame(X);
     }
     const auto changes = k.changes();
-    if (!too) {
+    if (!still_only) {
       CHECK(changes.empty());
       continue;
     }

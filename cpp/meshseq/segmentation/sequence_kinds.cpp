@@ -8,16 +8,16 @@ namespace meshseq {
 
 SequenceKinds::SequenceKinds(std::vector<int> labels, const std::map<int, ClusterKind>& kind_of,
                              const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static,
-                             const Adjacency* adj, bool stretched_too)
-    : labels_(std::move(labels)), frame0_(X0), t_transf_(t_transf), t_static_(t_static) {
+                             const Adjacency* adj, bool still_only)
+    : labels_(std::move(labels)), frame0_(X0), t_transf_(t_transf), t_static_(t_static), still_only_(still_only) {
   if (labels_.size() != X0.size()) throw std::invalid_argument("SequenceKinds: one label per frame-0 vertex");
   if (adj && adj->size() != labels_.size()) throw std::invalid_argument("SequenceKinds: one adjacency row per vertex");
   for (std::size_t v = 0; v < labels_.size(); ++v) {
     const auto k = kind_of.find(labels_[v]);
-    const bool stretched = k != kind_of.end() && k->second == ClusterKind::stretched;
-    if (k != kind_of.end() && k->second != ClusterKind::rigid && !(stretched_too && stretched)) continue;
+    const bool tested = k == kind_of.end() || k->second == ClusterKind::rigid ||
+                        (still_only && k->second == ClusterKind::stretched);
+    if (!tested) continue;
     Tally& t = tally_[labels_[v]];
-    t.stretched = stretched;
     t.n += 1.0;
     t.at_rest.add(frame0_.points[v], Eigen::Vector3d::Zero());
   }
@@ -77,7 +77,7 @@ void SequenceKinds::add_frame(const std::vector<Eigen::Vector3d>& Xf) {
     // The stretch test: on the averaged positions when there are (a registered sequence); at
     // the frames where the cluster has moved (by over t_static, when there is one): at the
     // others both fits lie on the noise alike, and summed in they would pull the ratio to 1.
-    if (t_static_ > 0.0 && !(moved > t_static_)) continue;
+    if (still_only_ || (t_static_ > 0.0 && !(moved > t_static_))) continue;
     const FitSums& T = around_.empty() ? S : smooth[id];
     const double r = fit_rigid(T).sse(T), s = fit_stretch(T).sse(T);
     t.rigid += r;
@@ -92,7 +92,7 @@ std::vector<KindChange> SequenceKinds::changes() const {
   for (const auto& [id, t] : tally_) {
     if (frames_ > 0 && t.at_rest.n > 0.0 && t.moved < t_static_)
       out.push_back(KindChange{id, ClusterKind::static_, t.moved / t_static_});
-    else if (!t.stretched && t.rigid_off && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid)
+    else if (!still_only_ && t.rigid_off && t.rigid > 0.0 && t.stretch <= 0.25 * t.rigid)
       out.push_back(KindChange{id, ClusterKind::stretched, t.stretch / t.rigid,
                                around_.empty() ? "positions" : "averaged positions"});
   }

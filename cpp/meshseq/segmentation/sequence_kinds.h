@@ -42,8 +42,9 @@
 //               X0 (frame-0 positions), t_transf and t_static (input units; t_static 0: no
 //               cluster is found static), adj (frame 0's adjacency: the stretch test on
 //               positions averaged within clusters, for a registered sequence; null: as they are),
-//               stretched_too: the stretched clusters are tested too, for stillness only (after
-//               a split, whose parent keeps its kind on the side that may be still).
+//               still_only: the stillness test alone, of the stretched clusters as well as the
+//               rigid ones (changes() gives only the clusters found static; after a split,
+//               whose parent keeps its kind on the side that may be still).
 // add_frame(Xf)  the positions at frame f (f = 1 .. N-1, any order) of the frame-0 vertices.
 // changes()     the rigid clusters found static, with their ratio (largest RMS displacement of
 //               the rigid fit from frame 0, over t_static; < 1), and those found stretched, with
@@ -76,7 +77,7 @@ class SequenceKinds {
 
   SequenceKinds(std::vector<int> labels, const std::map<int, ClusterKind>& kind_of,
                 const std::vector<Eigen::Vector3d>& X0, double t_transf, double t_static = 0.0,
-                const Adjacency* adj = nullptr, bool stretched_too = false);
+                const Adjacency* adj = nullptr, bool still_only = false);
   void add_frame(const std::vector<Eigen::Vector3d>& Xf);
   std::vector<KindChange> changes() const;
 
@@ -87,7 +88,6 @@ class SequenceKinds {
     bool rigid_off = false;             // the rigid fit's RMS residual above t_transf at a frame
     double moved = 0.0;                 // largest RMS displacement of the rigid fit from frame 0
     FitSums at_rest;                    // x: frame-0 positions (centred), y: 0
-    bool stretched = false;             // a stretched cluster (stretched_too): the static test only
   };
   // The mean over the neighbourhood of every vertex of the rigid clusters (itself first).
   Eigen::Vector3d averaged(const std::vector<Eigen::Vector3d>& X, std::size_t v) const;
@@ -98,8 +98,9 @@ class SequenceKinds {
   std::vector<Eigen::Vector3d> frame0_averaged_;  // centred frame-0 positions, averaged
   double t_transf_;
   double t_static_;
+  bool still_only_;
   int frames_ = 0;
-  std::map<int, Tally> tally_;  // the rigid clusters (and the stretched ones, stretched_too)
+  std::map<int, Tally> tally_;  // the rigid clusters (and the stretched ones, still_only)
 };
 
 }  // namespace meshseq

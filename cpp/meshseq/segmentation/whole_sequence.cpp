@@ -136,12 +136,17 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       }
     }
   }
-  {
-    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, p.t_static);
+  // The kinds over the sequence on the tracked positions (SequenceKinds, with its arguments):
+  // applies its changes, and says whether there were any.
+  auto kinds_on_positions = [&](double t_static, const Adjacency* adj, bool still_only) {
+    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, t_static, adj, still_only);
     positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
     tick("kinds");
-    seg.apply_kinds(k.changes());
-  }
+    const auto changes = k.changes();
+    seg.apply_kinds(changes);
+    return !changes.empty();
+  };
+  kinds_on_positions(p.t_static, nullptr, false);
   relax();
   auto merge = [&] {
     if (p.merge_limit <= 0.0 || p.t_static <= 0.0) return;
@@ -192,16 +197,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // within each cluster (SequenceKinds): the tracking's own error no longer hides it. After the
   // stretch merges, so that the slices of a slow stretch are joined first, as the merges' limits
   // expect of rigid slices; no cluster is found static here (that was decided above).
-  if (registered) {
-    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, 0.0, &seg.adjacency());
-    positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
-    tick("kinds");
-    const auto changes = k.changes();
-    if (!changes.empty()) {
-      seg.apply_kinds(changes);
-      relax();
-    }
-  }
+  if (registered && kinds_on_positions(0.0, &seg.adjacency(), false)) relax();
   // Every kind once more after the merges, and again after the splits when one was made: a
   // split can leave a still piece of its parent as the rigid side (a galloping quadruped's upper
   // leg cut from the piece of body the steps had given it).
@@ -261,18 +257,9 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // A dynamic mesh's clusters after a split, for stillness: the parent keeps its kind on the side
   // the piece left, which may be still (a stretched cluster of a still part and the part that
   // stretches, split between the two). Stretched clusters are tested too.
-  if (!splits.empty() && !registered) {
-    SequenceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, p.t_static, nullptr, true);
-    positions([&](const std::vector<Eigen::Vector3d>& X) { k.add_frame(X); });
-    tick("kinds");
-    std::vector<KindChange> still;
-    for (const auto& c : k.changes())
-      if (c.to == ClusterKind::static_) still.push_back(c);
-    if (!still.empty()) {
-      seg.apply_kinds(still);
-      relax();
-      merge();
-    }
+  if (!splits.empty() && !registered && kinds_on_positions(p.t_static, nullptr, true)) {
+    relax();
+    merge();
   }
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
