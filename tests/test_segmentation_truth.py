@@ -77,6 +77,23 @@ def test_the_still_side_of_a_split_stretched_cluster_is_static():
     assert_exact(seq)
 
 
+def test_a_stretch_over_the_last_steps_is_not_merged_into_the_still_part():
+    """Noise of 0.1 %, 8 frames: the stretched part stretches over the last two steps only. Its
+    motion composed from frame 0 is diluted by the six steps before, when neither it nor the still
+    part moved (ratio 0.63), and it was merged into the still part; over its own steps it parts by
+    more than the noise could make, and it stays a cluster of its own, from step 6."""
+    seq = synthetic.articulated_tube(frames=8, parts=5, vertices=2000, noise=0.001, stretch_start=6,
+                                     rotate_start=3, bend_start=3, stretch_rate=0.0743, angle_step=0.126,
+                                     relief=0.224, seed=335)
+    assert seq.starts == [0, 6, 3, 3, 5]
+    result = meshseq.segment(seq.frames)
+    still, stretched = majority_cluster(result, seq, 0), majority_cluster(result, seq, 1)
+    assert still["kind"] == "static" and still["first_frame"] == 0
+    assert stretched["id"] != still["id"]
+    assert stretched["first_frame"] == 6
+    assert not any(m["into"] == still["id"] for m in result.document["merges"])
+
+
 def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
     """Six parts under noise of 0.05 %: part 2 starts turning at step 2 with the parts beyond it,
     inside a cluster that also holds a slice of the stretched part; it is cut off at step 4, and

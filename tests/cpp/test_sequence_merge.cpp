@@ -2,7 +2,8 @@
 // static but shifted at the first step by an error of size b (as a registration's smooth error
 // cuts a region off), x > 7 turning about the line x = 7 by 0.05 rad a step. With a step error
 // of a, the shifted cluster's ratio is b / (a sqrt 2): it merges into the static one when that
-// is below the limit; the turning end never does.
+// is below the limit; the turning end never does. The same shift at the last step, counted from
+// frame 0, reads b / (a sqrt 10); over its own step (windows, a dynamic mesh) b / (a sqrt 2).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -22,9 +23,11 @@ std::vector<int> strip_labels(const TriangleMesh& m) {
   return labels;
 }
 
-SequenceMerge run(const TriangleMesh& m, double shift, std::map<int, ClusterKind> kinds) {
+SequenceMerge run(const TriangleMesh& m, double shift, std::map<int, ClusterKind> kinds, int shift_step = 0,
+                  bool windows = false) {
   const std::vector<int> labels = strip_labels(m);
-  SequenceMerge s(Adjacency(m.V.size(), m.F), labels, std::move(kinds), {{0, 0}, {1, 1}, {2, 2}}, m.V, kError, 1.0);
+  SequenceMerge s(Adjacency(m.V.size(), m.F), labels, std::move(kinds), {{0, 0}, {1, 1}, {2, 2}}, m.V, kError, 1.0,
+                  windows);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
   std::vector<Eigen::Vector3d> X = m.V;
   for (int step = 0; step < 5; ++step) {
@@ -33,7 +36,7 @@ SequenceMerge run(const TriangleMesh& m, double shift, std::map<int, ClusterKind
       if (labels[v] == 2) {
         const Eigen::Vector3d c(7.0, X[v].y(), 0.0);
         D[v] = R * (X[v] - c) + c - X[v];
-      } else if (labels[v] == 1 && step == 0) {
+      } else if (labels[v] == 1 && step == shift_step) {
         D[v] = Eigen::Vector3d(0.0, 0.0, shift);
       }
     }
@@ -77,4 +80,26 @@ TEST_CASE("Adjacent static clusters always merge", "[merge]") {
   CHECK(merges[0].cluster == 1);
   CHECK(merges[0].into == 0);
   CHECK(merges[0].ratio == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("A shift at the last step is held against its own step on a dynamic mesh", "[merge]") {
+  const TriangleMesh m = test::grid(12, 2);
+  SECTION("counted from frame 0 it is diluted by the four steps before, and merges") {
+    SequenceMerge s = run(m, 2.0 * kError, kKinds, 4);
+    const auto merges = s.merge();
+    REQUIRE(merges.size() == 1);
+    CHECK(merges[0].cluster == 1);
+    CHECK(merges[0].ratio == Approx(2.0 / std::sqrt(10.0)).epsilon(1e-9));
+  }
+  SECTION("over the windows it reads 2 / sqrt 2 and stays apart") {
+    SequenceMerge s = run(m, 2.0 * kError, kKinds, 4, true);
+    CHECK(s.merge().empty());
+    CHECK(s.labels() == strip_labels(m));
+  }
+  SECTION("a shift within one step's error still merges over the windows") {
+    SequenceMerge s = run(m, kError, kKinds, 4, true);
+    const auto merges = s.merge();
+    REQUIRE(merges.size() == 1);
+    CHECK(merges[0].ratio == Approx(1.0 / std::sqrt(2.0)).epsilon(1e-9));
+  }
 }

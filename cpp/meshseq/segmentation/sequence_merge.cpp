@@ -10,8 +10,9 @@ namespace meshseq {
 
 SequenceMerge::SequenceMerge(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
                              std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error,
-                             double limit)
-    : adj_(adj), labels_(std::move(labels)), centre0_(centroid(X0)), error_(error), limit_(limit) {
+                             double limit, bool windows)
+    : adj_(adj), labels_(std::move(labels)), centre0_(centroid(X0)), error_(error), limit_(limit),
+      windows_(windows) {
   if (labels_.size() != X0.size()) throw std::invalid_argument("SequenceMerge: one label per frame-0 vertex");
   if (!(error > 0.0)) throw std::invalid_argument("SequenceMerge: the step error must be > 0");
   for (std::size_t v = 0; v < labels_.size(); ++v) {
@@ -21,7 +22,7 @@ SequenceMerge::SequenceMerge(const Adjacency& adj, std::vector<int> labels, std:
       const auto k = kind_of.find(id);
       const auto f = first_of.find(id);
       it = clusters_.emplace(id, Cluster{k == kind_of.end() ? ClusterKind::rigid : k->second,
-                                         f == first_of.end() ? 0 : f->second, {}, {}, {}}).first;
+                                         f == first_of.end() ? 0 : f->second, {}, {}, {}, {}}).first;
     }
     it->second.frame0.add(X0[v] - centre0_, Eigen::Vector3d::Zero());
   }
@@ -39,9 +40,11 @@ void SequenceMerge::add_step(const std::vector<Eigen::Vector3d>& X, const std::v
 // T_k = W_k o T_(k-1), W_k the step's fitted motion in input coordinates.
 void SequenceMerge::compose(Cluster& c) const {
   c.composed.assign(c.steps.size(), Affine{});
+  c.motions.assign(c.steps.size(), Motion{});
   Affine T;
   for (std::size_t k = 0; k < c.steps.size(); ++k) {
-    T = T.then(fit_motion(c.kind, c.steps[k]).uncentred(step_centres_[k]));
+    c.motions[k] = fit_motion(c.kind, c.steps[k]).uncentred(step_centres_[k]);
+    T = T.then(c.motions[k]);
     c.composed[k] = T;
   }
 }
@@ -53,6 +56,25 @@ double SequenceMerge::ratio(const Cluster& a, const Cluster& b) const {
     // (T_A - T_B)(x), its squared norm summed from S.
     const double rms = std::sqrt(centred_difference(a.composed[k], b.composed[k], centre0_).sse(S) / S.n);
     worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k + 1))));
+  }
+  return windows_ ? std::max(worst, window_ratio(a, b)) : worst;
+}
+
+double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    Affine Ua, Ub;  // composed from frame s to frame k + 1, going back: U_s = U_s+1 o W_s
+    for (std::size_t s = k + 1; s-- > 0;) {
+      Ua = Ua.after(a.motions[s]);
+      Ub = Ub.after(b.motions[s]);
+      FitSums X;  // both clusters' positions at frame s, relative to its centre; y = 0
+      X.n = a.steps[s].n + b.steps[s].n;
+      X.sx = a.steps[s].sx + b.steps[s].sx;
+      X.sxx = a.steps[s].sxx + b.steps[s].sxx;
+      if (!(X.n > 0.0)) continue;
+      const double rms = std::sqrt(centred_difference(Ua, Ub, step_centres_[s]).sse(X) / X.n);
+      worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k - s + 1))));
+    }
   }
   return worst;
 }

@@ -18,9 +18,20 @@
 // Pairs with ratio below `limit` are merged, lowest first, recomputed after each merge; the
 // cluster born at the earlier step (the larger at a tie) keeps its id and kind.
 //
+// windows (a dynamic mesh): the ratio is also taken over every window of steps s .. k, the two
+// motions composed from frame s to frame k + 1 and compared on the two clusters' positions at
+// frame s, over error x sqrt(2 (k - s + 1)). Counted from frame 0, a part that moves only over
+// the last steps is diluted by the steps before, when neither cluster moved: a stretch over the
+// last step of 8 reads 0.63 from frame 0 and 1.68 over its own step (random tubes at noise
+// 0.1 %, docs/method.md). On a dynamic mesh the error is the frames' noise, which a cluster's
+// fit averages out, so a window of one step is held by the same bound. On a registered
+// sequence a step's error varies from step to step about the mean that `error` estimates, and
+// the largest over all windows finds the worst steps: the 40-frame tubes gain clusters cut by
+// the error (5 of 6), so the ratio stays counted from frame 0 there.
+//
 // Construction  adj (frame-0 adjacency), labels (final cluster of every frame-0 vertex),
 //               kind_of and first_of (cluster id -> kind, first step), X0 (frame-0
-//               positions), error (input units, > 0), limit.
+//               positions), error (input units, > 0), limit, windows (above).
 // add_step(X, D)  one step, in order: X[a] the position at frame i of frame-0 vertex a, X + D
 //               at frame i+1; keeps every cluster's fit sums of the step (no positions).
 // merge()       merges as above; returns the merges made, in order; labels() after them.
@@ -44,7 +55,8 @@ struct Merge {
 class SequenceMerge {
  public:
   SequenceMerge(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
-                std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error, double limit);
+                std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error, double limit,
+                bool windows = false);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
   std::vector<Merge> merge();
   const std::vector<int>& labels() const { return labels_; }
@@ -56,9 +68,11 @@ class SequenceMerge {
     FitSums frame0;                 // x: frame-0 position minus centre0_, y: 0
     std::vector<FitSums> steps;     // per step, relative to that step's centre
     std::vector<Affine> composed;   // frame 0 -> frame k+1, input coordinates
+    std::vector<Motion> motions;    // step k's fitted motion, input coordinates
   };
   void compose(Cluster& c) const;
   double ratio(const Cluster& a, const Cluster& b) const;
+  double window_ratio(const Cluster& a, const Cluster& b) const;
 
   Adjacency adj_;  // a copy, as SequenceRelaxation keeps
   std::vector<int> labels_;
@@ -67,6 +81,7 @@ class SequenceMerge {
   std::map<int, Cluster> clusters_;
   double error_;
   double limit_;
+  bool windows_;
 };
 
 }  // namespace meshseq

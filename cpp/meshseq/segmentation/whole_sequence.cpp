@@ -151,7 +151,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   auto merge = [&] {
     if (p.merge_limit <= 0.0 || p.t_static <= 0.0) return;
     SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
-                    p.merge_limit);
+                    p.merge_limit, !registered);
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
     tick("merges");
     const auto merges = m.merge();
