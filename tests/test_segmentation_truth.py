@@ -94,6 +94,24 @@ def test_a_stretch_over_the_last_steps_is_not_merged_into_the_still_part():
     assert not any(m["into"] == still["id"] for m in result.document["merges"])
 
 
+def test_the_slices_a_split_cuts_from_a_slow_stretch_are_joined_as_a_stretch():
+    """Noise of 0.1 %, 8 frames: the stretched part stretches from step 3, by less than T_transf a
+    step, so its far end is a rigid cluster; the whole-sequence splits cut it into three rigid
+    slices (steps 3, 4 and 5), which the stretch merges before the splits never saw. After the
+    splits they are joined as one stretched cluster: every part of its kind and from its frame."""
+    seq = synthetic.articulated_tube(frames=8, parts=6, vertices=2000, noise=0.001, stretch_start=3,
+                                     rotate_start=1, bend_start=2, stretch_rate=0.0603, angle_step=0.151,
+                                     relief=0.143, seed=723)
+    assert seq.starts == [0, 3, 1, 2, 4, 6]
+    result = meshseq.segment(seq.frames)
+    assert result.document["splits"]
+    assert meshseq.adjusted_rand_index(result.labels[0], seq.parts) >= 0.90
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        c = majority_cluster(result, seq, part)
+        assert c["kind"] == kind, f"part {part}"
+        assert c["first_frame"] == start, f"part {part}: start frame"
+
+
 def test_a_part_cut_from_a_cluster_merged_later_is_dated_from_its_own_start():
     """Six parts under noise of 0.05 %: part 2 starts turning at step 2 with the parts beyond it,
     inside a cluster that also holds a slice of the stretched part; it is cut off at step 4, and

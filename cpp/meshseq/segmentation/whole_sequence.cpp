@@ -182,7 +182,9 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // drift passes their tests together with the stretching part beside it (over 40 frames the
   // drift is a slow stretch of its own), and the union would be a stretched cluster.
   surface_kinds(true);
-  {
+  // Adjacent clusters that one stretch fits as well as their own motions (SequenceStretchMerge):
+  // the slices the steps cut a slow stretch into. Here, and again after the splits.
+  auto stretch_merge = [&] {
     SequenceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0);
     positions([&](const std::vector<Eigen::Vector3d>& X) { m.add_frame(X); });
     steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
@@ -192,7 +194,8 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       seg.apply_stretch_merges(m.labels(), merges, m.kinds());
       relax();
     }
-  }
+  };
+  stretch_merge();
   // A registered sequence's rigid clusters once more, for a stretch read on positions averaged
   // within each cluster (SequenceKinds): the tracking's own error no longer hides it. After the
   // stretch merges, so that the slices of a slow stretch are joined first, as the merges' limits
@@ -261,6 +264,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     relax();
     merge();
   }
+  // A split of a rigid cluster that is a slow stretch cuts it into rigid slices, as the steps do
+  // (a dynamic mesh under noise: the stretch over a few steps stays within T_transf, so the
+  // cluster is rigid, and the split search gains by cutting it): they are joined as a stretch.
+  if (!splits.empty()) stretch_merge();
   // First steps: a cluster whose motion had parted from its parent's before the step that cut
   // it, by more than the steps' error, is dated from there (the bound and limit of the merges).
   if (p.merge_limit > 0.0 && p.t_static > 0.0) {
