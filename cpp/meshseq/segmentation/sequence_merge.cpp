@@ -1,6 +1,8 @@
 #include "meshseq/segmentation/sequence_merge.h"
 
 #include <cmath>
+#include <iterator>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -83,12 +85,15 @@ std::vector<Merge> SequenceMerge::merge() {
   std::vector<Merge> done;
   if (step_centres_.empty()) return done;
   for (auto& [id, c] : clusters_) compose(c);
+  std::map<std::pair<int, int>, double> known;  // a pair's ratio, until a merge changes one of the two
   for (;;) {
     const auto pairs = adjacent_label_pairs(adj_, labels_);
     double best = limit_;
     std::pair<int, int> pick{-1, -1};
     for (const auto& [a, b] : pairs) {
-      const double r = ratio(clusters_.at(a), clusters_.at(b));
+      auto it = known.find({a, b});
+      if (it == known.end()) it = known.emplace(std::pair{a, b}, ratio(clusters_.at(a), clusters_.at(b))).first;
+      const double r = it->second;
       if (r < best) {
         best = r;
         pick = {a, b};
@@ -105,6 +110,10 @@ std::vector<Merge> SequenceMerge::merge() {
     for (std::size_t s = 0; s < k.steps.size(); ++s) k.steps[s] += g.steps[s];
     compose(k);
     clusters_.erase(gone);
+    for (auto it = known.begin(); it != known.end();) {
+      const auto [a, b] = it->first;
+      it = a == keep || b == keep || a == gone || b == gone ? known.erase(it) : std::next(it);
+    }
     for (int& l : labels_)
       if (l == gone) l = keep;
     done.push_back(Merge{gone, keep, best});
