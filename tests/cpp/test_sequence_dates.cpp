@@ -433,3 +433,38 @@ TEST_CASE("A drag before the cut that the child's own rigid motion does not take
   CHECK(pushed(0.9, true, true).empty());
   CHECK(pushed(0.9, false, true).size() == 1);  // the same push as a whole is dated
 }
+
+TEST_CASE("The parent as it was at the cut: a middle cut last from the end of its chain trades with it", "[dates]") {
+  // x <= 3: cluster 0, the rest; A (3 < x <= 6), B (6 < x <= 9) and E (x > 9) move on as one
+  // from step 2; from step 4 B and E move on their own as one (A goes on), from step 6 E alone.
+  // The steps kept the cluster of step 2 on the far end E (1) and cut A from it at step 5 (2)
+  // and B at step 7 (3): A does not border its parent, which at step 4 was B and E together.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    labels[v] = x <= 3 ? 0 : x <= 6 ? 2 : x <= 9 ? 3 : 1;
+  }
+  SequenceDates d(Adjacency(m.V.size(), m.F), labels,
+                  {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}, {3, ClusterKind::rigid}},
+                  {{0, 0}, {1, 2}, {2, 5}, {3, 7}}, {{0, -1}, {1, 0}, {2, 1}, {3, 1}}, kError, 1.0, kPauseSteps);
+  const double extra = 3.0 * kError * std::sqrt(2.0);
+  feed(d, m, 8, [&](std::size_t v, int step) {
+    const double x = m.V[v].x();
+    return Eigen::Vector3d(x > 9 && step >= 6 ? extra : 0.0, x > 6 && step >= 4 ? extra : 0.0,
+                           x > 3 && step >= 2 ? extra : 0.0);
+  });
+  const auto changes = d.dates();
+  REQUIRE(changes.size() == 2);
+  CHECK(changes[0].cluster == 2);  // A parted at step 4 and went on: it takes the cluster of step 2
+  CHECK(changes[0].to == 4);
+  CHECK(changes[0].traded == 1);
+  CHECK(changes[1].cluster == 3);  // B, against A now its parent, from step 4 too
+  CHECK(changes[1].to == 4);
+  CHECK(changes[1].traded == -1);
+  const auto& after = d.labels();
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(after[v] == (x <= 3 ? 0 : x <= 6 ? 1 : x <= 9 ? 3 : 2));
+  }
+}

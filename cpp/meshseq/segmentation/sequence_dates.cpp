@@ -58,10 +58,44 @@ bool SequenceDates::child_goes_on(int side, const Cluster& c, const Cluster& p, 
   return side > 0 && ratio(c, p, j) > limit_;  // and the two parted at step j
 }
 
-int SequenceDates::chain_side(int child, int parent) const {
-  // A root (the cluster of frame 0, no parent) stands for the rest of the body.
-  const bool child_out = !bordering(child, parent).empty();
-  const bool parent_out = clusters_.at(parent).parent < 0 || !bordering(parent, child).empty();
+std::set<int> SequenceDates::region_at(int id, int step) const {
+  std::set<int> region{id};
+  for (const auto& [q, cq] : clusters_) {
+    // q was part of id at `step` when it was cut from it (or from such a cluster) later.
+    bool within = false;
+    for (int at = q, hops = 0; at >= 0 && hops <= static_cast<int>(clusters_.size()); ++hops) {
+      const auto it = clusters_.find(at);
+      if (it == clusters_.end() || it->second.first <= step) break;
+      if (it->second.parent == id) {
+        within = true;
+        break;
+      }
+      at = it->second.parent;
+    }
+    if (within) region.insert(q);
+  }
+  return region;
+}
+
+bool SequenceDates::borders_other(const std::set<int>& side, const std::set<int>& other) const {
+  for (const auto& [a, b] : adjacent_) {
+    const bool a_in = side.count(a) > 0, b_in = side.count(b) > 0;
+    if (a_in == b_in) continue;
+    const int out = a_in ? b : a;
+    if (other.count(out) == 0) return true;
+  }
+  return false;
+}
+
+int SequenceDates::chain_side(int child, int parent, int step) const {
+  // Each side as it was at `step`: with the clusters cut from it after that step. A root (the
+  // cluster of frame 0, no parent) stands for the rest of the body.
+  const std::set<int> c = region_at(child, step);
+  std::set<int> p;
+  for (int q : region_at(parent, step))
+    if (c.count(q) == 0) p.insert(q);
+  const bool child_out = borders_other(c, p);
+  const bool parent_out = clusters_.at(parent).parent < 0 || borders_other(p, c);
   return child_out == parent_out ? 0 : child_out ? 1 : -1;
 }
 
@@ -177,17 +211,38 @@ std::vector<DateChange> SequenceDates::dates() {
       }
       if (start < to && most > limit_ && moved_by_own_model(c, start, to - 1)) std::tie(to, least) = std::pair{start, most};
     }
-    const int side = by_parent ? chain_side(id, c.parent) : 0;
+    // The parent as it was at `to`: with the clusters cut from it after that step. A chain of
+    // three whose middle was cut last has the far end as the middle's parent, which the middle
+    // does not border; at `to` it did.
+    Cluster parent{ClusterKind::rigid, 0, -1, {}};
+    std::set<int> parent_region;
+    if (c.parent >= 0 && p != clusters_.end() && p->first != id) {
+      const std::set<int> own = region_at(id, to);
+      for (int q : region_at(c.parent, to))
+        if (own.count(q) == 0) parent_region.insert(q);
+      parent = p->second;
+      for (int q : parent_region)
+        if (q != c.parent)
+          for (std::size_t j = 0; j < parent.steps.size(); ++j) parent.steps[j] += clusters_.at(q).steps[j];
+    }
+    const bool by_region =
+        std::any_of(parent_region.begin(), parent_region.end(), [&](int q) { return borders(id, q); });
+    const int side = by_region ? chain_side(id, c.parent, to) : 0;
     // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
     // child that did, dated back or not, trades vertices.
-    const bool trades = by_parent && c.kind == ClusterKind::rigid &&
-                        p->second.kind == ClusterKind::rigid && p->second.first < to &&
-                        !(ratio(c, p->second, static_cast<std::size_t>(to - 1)) > limit_) &&
-                        child_goes_on(side, c, p->second, static_cast<std::size_t>(to));
+    const bool trades = by_region && c.kind == ClusterKind::rigid &&
+                        parent.kind == ClusterKind::rigid && parent.first < to &&
+                        !(ratio(c, parent, static_cast<std::size_t>(to - 1)) > limit_) &&
+                        child_goes_on(side, c, parent, static_cast<std::size_t>(to));
     // A child nearer the rest of the body than its parent, the chain's end (a neck cut from the
     // cluster of the head, which nodded first), that does not trade: its own motion is the one
     // that parted from the rest of the body, and it is dated against its other neighbours.
-    if (by_parent && !trades && side > 0) std::tie(to, least) = date_back(c, bordering(id, c.parent), 0);
+    if (by_parent && !trades && side > 0) {
+      std::vector<const Cluster*> others;
+      for (const auto& [q, cq] : clusters_)
+        if (q != id && parent_region.count(q) == 0 && borders(id, q)) others.push_back(&cq);
+      std::tie(to, least) = date_back(c, others, 0);
+    }
     if (to < c.first || trades) {
       DateChange change{id, c.first, to, to < c.first ? least : 0.0};
       if (trades) {

@@ -86,7 +86,8 @@
 //               from c); the ones taken are returned.
 // labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
 //               at which it moved with its parent trades its vertices with the parent when it,
-//               not the parent, is the side that went on: the steps can cut the two only after
+//               not the parent, is the side that went on (the parent as it was at step j: with
+//               the clusters cut from it after j, region_at; the child must border that): the steps can cut the two only after
 //               the change began, and keep the cluster's id on the side that changed. Which
 //               side went on is read first from the chain of clusters: when exactly one of the
 //               two borders a cluster other than the other (or is a root: the cluster of
@@ -149,10 +150,17 @@ class SequenceDates {
   bool child_goes_on(int side, const Cluster& c, const Cluster& p, std::size_t j) const;
   // Whether c, not p, goes on at step j with the rigid motion the two shared at step j - 1.
   bool child_keeps_motion(const Cluster& c, const Cluster& p, std::size_t j) const;
-  // The side the chain of clusters says goes on: +1 the child (it borders a cluster other than
-  // the parent, the parent none), -1 the parent (the other way round), 0 neither or both. A
-  // parent without a parent of its own (the cluster of frame 0) counts as bordering the rest.
-  int chain_side(int child, int parent) const;
+  // The side the chain of clusters says goes on at `step`: +1 the child (it borders a cluster
+  // other than the parent, the parent none), -1 the parent (the other way round), 0 neither or
+  // both; each side with the clusters cut from it after `step` (region_at), which were part of
+  // it then. A parent without a parent of its own (the cluster of frame 0) counts as bordering
+  // the rest.
+  int chain_side(int child, int parent, int step) const;
+  // Cluster id as it was at `step`: id and the final clusters cut from it after that step
+  // (their chain of parents reaches id through clusters all cut after it).
+  std::set<int> region_at(int id, int step) const;
+  // Whether a cluster of `side` borders one in neither `side` nor `other`.
+  bool borders_other(const std::set<int>& side, const std::set<int>& other) const;
   bool borders(int a, int b) const;
   // The clusters that border cluster id, but for `except` (-1: none).
   std::vector<const Cluster*> bordering(int id, int except) const;
