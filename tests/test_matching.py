@@ -463,6 +463,22 @@ def test_a_still_end_the_matching_drags_along_is_found_still_on_the_surfaces():
     assert any(k["kind"] == "static" and k["read"] == "surfaces" for k in result.document["kinds_over_sequence"])
 
 
+def test_a_part_that_moves_only_over_the_last_step_is_kept_apart_from_the_still_part():
+    """Eight frames meshed on their own; the stretched part stretches only over the last step.
+    Its motion composed from frame 0 is within what the steps' registration errors could make
+    (ratio 0.66), and it was merged into the still part. On the frames' own surfaces it is seen
+    moving, so it stays a cluster of its own, from step 6 (ARI 0.635 -> 0.679 measured)."""
+    seq = synthetic.unconstrained_tube(frames=8, parts=6, vertices=2000, noise=0.0, stretch_start=6,
+                                       rotate_start=2, bend_start=2, stretch_rate=0.0664, angle_step=0.124,
+                                       relief=0.223, seed=103)
+    assert seq.starts == [0, 6, 2, 2, 4, 6]
+    result = meshseq.segment(seq.frames, match_options=MatchOptions(workers=2))
+    _, found = _scored(seq, result)
+    assert found[0]["kind"] == "static" and found[0]["first_frame"] == 0
+    assert found[1]["id"] != found[0]["id"]
+    assert found[1]["first_frame"] == 6
+
+
 def test_a_tube_carried_along_as_a_whole_keeps_its_still_part_apart():
     """The generated tube (seed 0) carried along by 2.5 % of the diagonal a frame, as a captured
     object on the move: its still part is then a rigid cluster, and one stretch of it and the

@@ -103,3 +103,21 @@ TEST_CASE("A shift at the last step is held against its own step on a dynamic me
     CHECK(merges[0].ratio == Approx(1.0 / std::sqrt(2.0)).epsilon(1e-9));
   }
 }
+
+TEST_CASE("A cluster seen moving on the surfaces is kept apart from a still one", "[merge]") {
+  // The shift within one step's error merges into the still cluster (first test); marked moving,
+  // as the frames' own surfaces would show it, it stays apart, and the turning end too.
+  const TriangleMesh m = test::grid(12, 2);
+  SequenceMerge s = run(m, kError, kKinds);
+  s.keep_moving({1});
+  CHECK(s.merge().empty());
+  CHECK(s.labels() == strip_labels(m));
+  SECTION("two moving clusters still merge when one of them is marked") {
+    SequenceMerge t = run(m, kError, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}});
+    t.keep_moving({1});
+    const auto merges = t.merge();
+    REQUIRE(merges.size() == 1);
+    CHECK(merges[0].cluster == 1);
+    CHECK(merges[0].into == 0);
+  }
+}

@@ -81,6 +81,12 @@ double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
   return worst;
 }
 
+bool SequenceMerge::apart_from_still(int a, int b) const {
+  const bool a_still = clusters_.at(a).kind == ClusterKind::static_;
+  const bool b_still = clusters_.at(b).kind == ClusterKind::static_;
+  return a_still != b_still && moving_.count(a_still ? b : a) > 0;
+}
+
 std::vector<Merge> SequenceMerge::merge() {
   std::vector<Merge> done;
   if (step_centres_.empty()) return done;
@@ -91,6 +97,7 @@ std::vector<Merge> SequenceMerge::merge() {
     double best = limit_;
     std::pair<int, int> pick{-1, -1};
     for (const auto& [a, b] : pairs) {
+      if (apart_from_still(a, b)) continue;
       auto it = known.find({a, b});
       if (it == known.end()) it = known.emplace(std::pair{a, b}, ratio(clusters_.at(a), clusters_.at(b))).first;
       const double r = it->second;
@@ -109,6 +116,7 @@ std::vector<Merge> SequenceMerge::merge() {
     k.frame0 += g.frame0;
     for (std::size_t s = 0; s < k.steps.size(); ++s) k.steps[s] += g.steps[s];
     compose(k);
+    if (moving_.count(gone)) moving_.insert(keep);
     clusters_.erase(gone);
     for (auto it = known.begin(); it != known.end();) {
       const auto [a, b] = it->first;

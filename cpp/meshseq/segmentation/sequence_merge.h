@@ -38,6 +38,7 @@
 // Memory: per step and cluster one FitSums.
 #pragma once
 #include <map>
+#include <set>
 #include <vector>
 
 #include "meshseq/segmentation/adjacency.h"
@@ -58,6 +59,9 @@ class SequenceMerge {
                 std::map<int, int> first_of, const std::vector<Eigen::Vector3d>& X0, double error, double limit,
                 bool windows = false);
   void add_step(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D);
+  // Clusters seen moving on the frames' own surfaces (a registered sequence): never merged into
+  // a still cluster, whatever their tracked motions say. Before merge().
+  void keep_moving(std::set<int> moving) { moving_ = std::move(moving); }
   std::vector<Merge> merge();
   const std::vector<int>& labels() const { return labels_; }
 
@@ -73,6 +77,7 @@ class SequenceMerge {
   void compose(Cluster& c) const;
   double ratio(const Cluster& a, const Cluster& b) const;
   double window_ratio(const Cluster& a, const Cluster& b) const;
+  bool apart_from_still(int a, int b) const;
 
   Adjacency adj_;  // a copy, as SequenceRelaxation keeps
   std::vector<int> labels_;
@@ -82,6 +87,7 @@ class SequenceMerge {
   double error_;
   double limit_;
   bool windows_;
+  std::set<int> moving_;
 };
 
 }  // namespace meshseq

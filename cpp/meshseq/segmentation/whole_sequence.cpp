@@ -150,13 +150,41 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   relax();
   auto merge = [&] {
     if (p.merge_limit <= 0.0 || p.t_static <= 0.0) return;
-    SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
-                    p.merge_limit, !registered);
-    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
-    tick("merges");
-    const auto merges = m.merge();
+    auto run = [&](const std::set<int>& moving) {
+      SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
+                      p.merge_limit, !registered);
+      m.keep_moving(moving);
+      steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
+      tick("merges");
+      auto merges = m.merge();
+      return std::pair{std::move(merges), m.labels()};
+    };
+    auto [merges, merged] = run({});
+    // A registered sequence: when a moving cluster would merge with a still one, the moving
+    // clusters are read on the frames' own surfaces (SurfaceKinds' stillness test), which carry
+    // no registration error; the ones seen moving there are kept apart from the still ones (a
+    // part that moves only over the last steps, whose motion composed from frame 0 is within
+    // what the steps' errors could make), and the merges are made again.
+    const auto kinds = kinds_of(seg);
+    const auto still = [&](int id) {
+      const auto k = kinds.find(id);
+      return k != kinds.end() && k->second == ClusterKind::static_;
+    };
+    if (registered && surfaces &&
+        std::any_of(merges.begin(), merges.end(), [&](const Merge& x) { return still(x.cluster) != still(x.into); })) {
+      SurfaceKinds k(seg.labels(), kinds, X0, p.t_transf, seg.steps(), true);
+      std::set<int> moving;
+      if (!k.frames().empty()) {
+        surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+        tick("still on the surfaces");
+        for (const auto& [id, kind] : kinds)
+          if (kind != ClusterKind::static_) moving.insert(id);
+        for (const auto& c : k.changes()) moving.erase(c.cluster);
+      }
+      if (!moving.empty()) std::tie(merges, merged) = run(moving);
+    }
     if (!merges.empty()) {
-      seg.apply_merges(m.labels(), merges);
+      seg.apply_merges(merged, merges);
       relax();
     }
   };
