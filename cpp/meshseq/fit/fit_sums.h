@@ -39,4 +39,14 @@ struct FitSums {
   Eigen::Matrix3d cyx() const { return n > 0 ? Eigen::Matrix3d(syx - sy * sx.transpose() / n) : Eigen::Matrix3d::Zero(); }
 };
 
+// The sums over the points x of S with the y side empty, so that Motion::sse gives the sum of
+// |L x + b|^2 over them (the squared norm of a motion, or of a difference of two, on the points).
+inline FitSums x_only(const FitSums& S) {
+  FitSums o;
+  o.n = S.n;
+  o.sx = S.sx;
+  o.sxx = S.sxx;
+  return o;
+}
+
 }  // namespace meshseq

@@ -10,17 +10,6 @@
 
 namespace meshseq {
 
-namespace {
-// Sums over the points x of a set with the y side empty, so that Motion::sse gives sum |L x + b|^2.
-FitSums x_only(const FitSums& S) {
-  FitSums o;
-  o.n = S.n;
-  o.sx = S.sx;
-  o.sxx = S.sxx;
-  return o;
-}
-}  // namespace
-
 PartSplit::PartSplit(const Adjacency& adj, std::vector<int> labels, std::map<int, ClusterKind> kind_of,
                    const std::vector<Eigen::Vector3d>& X0, int next_id, std::size_t min_size, double t_transf,
                    int max_passes, double noise_per_pair)

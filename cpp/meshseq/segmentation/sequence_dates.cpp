@@ -87,24 +87,18 @@ bool SequenceDates::borders_other(const std::set<int>& side, const std::set<int>
   return false;
 }
 
-int SequenceDates::chain_side(int child, int parent, int step) const {
-  // Each side as it was at `step`: with the clusters cut from it after that step. A root (the
-  // cluster of frame 0, no parent) stands for the rest of the body.
-  const std::set<int> c = region_at(child, step);
-  std::set<int> p;
-  for (int q : region_at(parent, step))
-    if (c.count(q) == 0) p.insert(q);
-  const bool child_out = borders_other(c, p);
-  const bool parent_out = clusters_.at(parent).parent < 0 || borders_other(p, c);
+int SequenceDates::chain_side(const std::set<int>& child, const std::set<int>& parent, bool parent_root) const {
+  const bool child_out = borders_other(child, parent);
+  const bool parent_out = parent_root || borders_other(parent, child);
   return child_out == parent_out ? 0 : child_out ? 1 : -1;
 }
 
 bool SequenceDates::borders(int a, int b) const { return adjacent_.count({std::min(a, b), std::max(a, b)}) > 0; }
 
-std::vector<const SequenceDates::Cluster*> SequenceDates::bordering(int id, int except) const {
+std::vector<const SequenceDates::Cluster*> SequenceDates::bordering(int id, const std::set<int>& except) const {
   std::vector<const Cluster*> out;
   for (const auto& [q, cq] : clusters_)
-    if (q != id && q != except && borders(id, q)) out.push_back(&cq);
+    if (q != id && except.count(q) == 0 && borders(id, q)) out.push_back(&cq);
   return out;
 }
 
@@ -192,7 +186,7 @@ std::vector<DateChange> SequenceDates::dates() {
       against.push_back(&p->second);
       lowest = std::max(p->second.first, 0);
     } else {
-      against = bordering(id, -1);
+      against = bordering(id, {});
     }
     if (against.empty()) continue;
     auto [to, least] = date_back(c, against, lowest);
@@ -215,9 +209,9 @@ std::vector<DateChange> SequenceDates::dates() {
     // three whose middle was cut last has the far end as the middle's parent, which the middle
     // does not border; at `to` it did.
     Cluster parent{ClusterKind::rigid, 0, -1, {}};
-    std::set<int> parent_region;
+    std::set<int> own, parent_region;
     if (c.parent >= 0 && p != clusters_.end() && p->first != id) {
-      const std::set<int> own = region_at(id, to);
+      own = region_at(id, to);
       for (int q : region_at(c.parent, to))
         if (own.count(q) == 0) parent_region.insert(q);
       parent = p->second;
@@ -227,7 +221,9 @@ std::vector<DateChange> SequenceDates::dates() {
     }
     const bool by_region =
         std::any_of(parent_region.begin(), parent_region.end(), [&](int q) { return borders(id, q); });
-    const int side = by_region ? chain_side(id, c.parent, to) : 0;
+    // The chain rule on the two sides as they were at `to`; a root (the cluster of frame 0, no
+    // parent) stands for the rest of the body.
+    const int side = by_region ? chain_side(own, parent_region, parent.parent < 0) : 0;
     // The side that went on (at the step before `to` the two moved alike) keeps the parent: a
     // child that did, dated back or not, trades vertices.
     const bool trades = by_region && c.kind == ClusterKind::rigid &&
@@ -237,12 +233,7 @@ std::vector<DateChange> SequenceDates::dates() {
     // A child nearer the rest of the body than its parent, the chain's end (a neck cut from the
     // cluster of the head, which nodded first), that does not trade: its own motion is the one
     // that parted from the rest of the body, and it is dated against its other neighbours.
-    if (by_parent && !trades && side > 0) {
-      std::vector<const Cluster*> others;
-      for (const auto& [q, cq] : clusters_)
-        if (q != id && parent_region.count(q) == 0 && borders(id, q)) others.push_back(&cq);
-      std::tie(to, least) = date_back(c, others, 0);
-    }
+    if (by_parent && !trades && side > 0) std::tie(to, least) = date_back(c, bordering(id, parent_region), 0);
     if (to < c.first || trades) {
       DateChange change{id, c.first, to, to < c.first ? least : 0.0};
       if (trades) {
@@ -260,10 +251,7 @@ std::vector<DateChange> SequenceDates::dates() {
 double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, const Motion& d) const {
   const FitSums& S = c.steps[from];
   if (!(S.n > 0.0)) return 0.0;
-  FitSums x;  // c's positions at frame `from`, relative to that step's centre; y = 0: sse is then
-  x.n = S.n;  // the sum of |d(x)|^2
-  x.sx = S.sx;
-  x.sxx = S.sxx;
+  const FitSums x = x_only(S);  // c's positions at frame `from`, relative to that step's centre
   return std::sqrt(d.sse(x) / x.n) / (error_ * std::sqrt(2.0 * steps));
 }
 

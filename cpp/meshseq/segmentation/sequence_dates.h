@@ -87,8 +87,9 @@
 // labels()      after them: a child (dated back or not) whose first step j >= 1 follows a step
 //               at which it moved with its parent trades its vertices with the parent when it,
 //               not the parent, is the side that went on (the parent as it was at step j: with
-//               the clusters cut from it after j, region_at; the child must border that): the steps can cut the two only after
-//               the change began, and keep the cluster's id on the side that changed. Which
+//               the clusters cut from it after j, region_at; the child must border that): the
+//               steps can cut the two only after the change began, and keep the cluster's id on
+//               the side that changed. Which
 //               side went on is read first from the chain of clusters: when exactly one of the
 //               two borders a cluster other than the other (or is a root: the cluster of
 //               frame 0 stands for the rest of the body), that one (a joint that starts to
@@ -150,20 +151,19 @@ class SequenceDates {
   bool child_goes_on(int side, const Cluster& c, const Cluster& p, std::size_t j) const;
   // Whether c, not p, goes on at step j with the rigid motion the two shared at step j - 1.
   bool child_keeps_motion(const Cluster& c, const Cluster& p, std::size_t j) const;
-  // The side the chain of clusters says goes on at `step`: +1 the child (it borders a cluster
-  // other than the parent, the parent none), -1 the parent (the other way round), 0 neither or
-  // both; each side with the clusters cut from it after `step` (region_at), which were part of
-  // it then. A parent without a parent of its own (the cluster of frame 0) counts as bordering
-  // the rest.
-  int chain_side(int child, int parent, int step) const;
+  // The side the chain of clusters says goes on: +1 the child (it borders a cluster other than
+  // the parent, the parent none), -1 the parent (the other way round), 0 neither or both. Each
+  // side is given as the clusters it was at the step (region_at, the other side's taken out); a
+  // root parent (the cluster of frame 0) counts as bordering the rest.
+  int chain_side(const std::set<int>& child, const std::set<int>& parent, bool parent_root) const;
   // Cluster id as it was at `step`: id and the final clusters cut from it after that step
   // (their chain of parents reaches id through clusters all cut after it).
   std::set<int> region_at(int id, int step) const;
   // Whether a cluster of `side` borders one in neither `side` nor `other`.
   bool borders_other(const std::set<int>& side, const std::set<int>& other) const;
   bool borders(int a, int b) const;
-  // The clusters that border cluster id, but for `except` (-1: none).
-  std::vector<const Cluster*> bordering(int id, int except) const;
+  // The clusters that border cluster id, but for those in `except`.
+  std::vector<const Cluster*> bordering(int id, const std::set<int>& except) const;
   void trade(int child, int parent);
   // Where c parts from q, going on from step `from`: the first step k at which their motions
   // composed from frame `from` to frame k + 1 differ by more than limit x what k - from + 1

@@ -57,9 +57,13 @@ double SequenceMerge::ratio(const Cluster& a, const Cluster& b) const {
   for (std::size_t k = 0; k < a.composed.size(); ++k) {
     // (T_A - T_B)(x), its squared norm summed from S.
     const double rms = std::sqrt(centred_difference(a.composed[k], b.composed[k], centre0_).sse(S) / S.n);
-    worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k + 1))));
+    worst = std::max(worst, over_bound(rms, k + 1));
   }
   return windows_ ? std::max(worst, window_ratio(a, b)) : worst;
+}
+
+double SequenceMerge::over_bound(double rms, std::size_t steps) const {
+  return rms / (error_ * std::sqrt(2.0 * static_cast<double>(steps)));
 }
 
 double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
@@ -69,13 +73,10 @@ double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
     for (std::size_t s = k + 1; s-- > 0;) {
       Ua = Ua.after(a.motions[s]);
       Ub = Ub.after(b.motions[s]);
-      FitSums X;  // both clusters' positions at frame s, relative to its centre; y = 0
-      X.n = a.steps[s].n + b.steps[s].n;
-      X.sx = a.steps[s].sx + b.steps[s].sx;
-      X.sxx = a.steps[s].sxx + b.steps[s].sxx;
+      const FitSums X = x_only(a.steps[s] + b.steps[s]);  // both clusters' positions at frame s
       if (!(X.n > 0.0)) continue;
       const double rms = std::sqrt(centred_difference(Ua, Ub, step_centres_[s]).sse(X) / X.n);
-      worst = std::max(worst, rms / (error_ * std::sqrt(2.0 * static_cast<double>(k - s + 1))));
+      worst = std::max(worst, over_bound(rms, k - s + 1));
     }
   }
   return worst;
