@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "meshseq/fit/horn.h"
@@ -148,18 +149,26 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   };
   kinds_on_positions(p.t_static, nullptr, false);
   relax();
+  // SurfaceKinds of the current clusters, read on the frames' own surfaces (a registered
+  // sequence), which neither flatten a stretch nor carry the tracking's error, nor drag a still
+  // part along with its neighbour; still_only: the stillness test alone. Its changes; none read
+  // when there is no frame to read.
+  auto kinds_on_surfaces = [&](bool still_only) -> std::optional<std::vector<KindChange>> {
+    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps(), still_only);
+    if (k.frames().empty()) return std::nullopt;
+    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
+    tick("kinds on the surfaces");
+    return k.changes();
+  };
   auto merge = [&] {
     if (p.merge_limit <= 0.0 || p.t_static <= 0.0) return;
-    auto run = [&](const std::set<int>& moving) {
-      SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
-                      p.merge_limit, !registered);
-      m.keep_moving(moving);
-      steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
-      tick("merges");
-      auto merges = m.merge();
-      return std::pair{std::move(merges), m.labels()};
-    };
-    auto [merges, merged] = run({});
+    SequenceMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), first_frames_of(seg), X0, p.step_error(),
+                    p.merge_limit, !registered);
+    steps([&](const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& D) { m.add_step(X, D); });
+    tick("merges");
+    std::optional<SequenceMerge> unmerged;  // to merge again (below) without another pass over the steps
+    if (registered && surfaces) unmerged = m;
+    auto merges = m.merge();
     // A registered sequence: when a moving cluster would merge with a still one, the moving
     // clusters are read on the frames' own surfaces (SurfaceKinds' stillness test), which carry
     // no registration error; the ones seen moving there are kept apart from the still ones (a
@@ -170,36 +179,32 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
       const auto k = kinds.find(id);
       return k != kinds.end() && k->second == ClusterKind::static_;
     };
-    if (registered && surfaces &&
+    if (unmerged &&
         std::any_of(merges.begin(), merges.end(), [&](const Merge& x) { return still(x.cluster) != still(x.into); })) {
-      SurfaceKinds k(seg.labels(), kinds, X0, p.t_transf, seg.steps(), true);
-      std::set<int> moving;
-      if (!k.frames().empty()) {
-        surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-        tick("still on the surfaces");
-        for (const auto& [id, kind] : kinds)
-          if (kind != ClusterKind::static_) moving.insert(id);
-        for (const auto& c : k.changes()) moving.erase(c.cluster);
+      if (const auto found_still = kinds_on_surfaces(true)) {
+        std::set<int> moving;
+        for (int id : seg.labels())
+          if (!still(id)) moving.insert(id);
+        for (const auto& c : *found_still) moving.erase(c.cluster);
+        if (!moving.empty()) {
+          m = *unmerged;
+          m.keep_moving(std::move(moving));
+          merges = m.merge();
+        }
       }
-      if (!moving.empty()) std::tie(merges, merged) = run(moving);
     }
     if (!merges.empty()) {
-      seg.apply_merges(merged, merges);
+      seg.apply_merges(m.labels(), merges);
       relax();
     }
   };
   merge();
-  // Kinds on the frames' own surfaces (SurfaceKinds), which neither flatten a stretch nor carry
-  // the tracking's error, nor drag a still part along with its neighbour. still_only: only the
-  // clusters found still change.
+  // Kinds on the frames' own surfaces, applied. still_only: only the clusters found still change.
   auto surface_kinds = [&](bool still_only) {
     if (!registered || !surfaces) return;
-    SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps(), still_only);
-    if (k.frames().empty()) return;
-    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-    tick("kinds on the surfaces");
-    const auto changes = k.changes();
-    if (changes.empty()) return;
+    const auto read = kinds_on_surfaces(still_only);
+    if (!read || read->empty()) return;
+    const auto& changes = *read;
     seg.apply_kinds(changes);
     relax();
     // A cluster found still joins the still clusters beside it, as after SequenceKinds.
