@@ -153,11 +153,17 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // sequence), which neither flatten a stretch nor carry the tracking's error, nor drag a still
   // part along with its neighbour; still_only: the stillness test alone. Its changes; none read
   // when there is no frame to read.
+  // A test on the surfaces (SurfaceKinds, SurfaceStretchMerge) given the frames it asks for;
+  // false when it asks for none.
+  auto read_surfaces = [&](auto& test, const char* stage) {
+    if (test.frames().empty()) return false;
+    surfaces(test.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { test.add_frame(X, mesh); });
+    tick(stage);
+    return true;
+  };
   auto kinds_on_surfaces = [&](bool still_only) -> std::optional<std::vector<KindChange>> {
     SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps(), still_only);
-    if (k.frames().empty()) return std::nullopt;
-    surfaces(k.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { k.add_frame(X, mesh); });
-    tick("kinds on the surfaces");
+    if (!read_surfaces(k, "kinds on the surfaces")) return std::nullopt;
     return k.changes();
   };
   auto merge = [&] {
@@ -242,14 +248,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   // still part, where the stretch barely moves it), judged on the surfaces.
   if (registered && surfaces) {
     SurfaceStretchMerge m(seg.adjacency(), seg.labels(), kinds_of(seg), X0, seg.steps());
-    if (!m.frames().empty()) {
-      surfaces(m.frames(), [&](const std::vector<Eigen::Vector3d>& X, const TriangleMesh& mesh) { m.add_frame(X, mesh); });
-      tick("stretches on the surfaces");
-      const auto merges = m.merge();
-      if (!merges.empty()) {
-        seg.apply_stretch_merges(m.labels(), merges, {});
-        relax();
-      }
+    const auto merges = read_surfaces(m, "stretches on the surfaces") ? m.merge() : std::vector<Merge>{};
+    if (!merges.empty()) {
+      seg.apply_stretch_merges(m.labels(), merges, {});
+      relax();
     }
   }
 
