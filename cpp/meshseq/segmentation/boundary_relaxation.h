@@ -15,9 +15,8 @@
 // take only vertices that move less than t_static.
 #pragma once
 #include <functional>
-#include <vector>
-
 #include <map>
+#include <vector>
 
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "meshseq/fit/horn.h"
+#include "meshseq/segmentation/steps_bound.h"
 
 namespace meshseq {
 
@@ -252,7 +253,7 @@ double SequenceDates::difference_ratio(const Cluster& c, int from, int steps, co
   const FitSums& S = c.steps[from];
   if (!(S.n > 0.0)) return 0.0;
   const FitSums x = x_only(S);  // c's positions at frame `from`, relative to that step's centre
-  return std::sqrt(d.sse(x) / x.n) / (error_ * std::sqrt(2.0 * steps));
+  return over_steps_bound(std::sqrt(d.sse(x) / x.n), error_, steps);
 }
 
 Motion SequenceDates::step_motion(const Cluster& c, int step) const {

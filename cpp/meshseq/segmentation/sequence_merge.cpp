@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "meshseq/fit/centred_points.h"
+#include "meshseq/segmentation/steps_bound.h"
 
 namespace meshseq {
 
@@ -57,13 +58,9 @@ double SequenceMerge::ratio(const Cluster& a, const Cluster& b) const {
   for (std::size_t k = 0; k < a.composed.size(); ++k) {
     // (T_A - T_B)(x), its squared norm summed from S.
     const double rms = std::sqrt(centred_difference(a.composed[k], b.composed[k], centre0_).sse(S) / S.n);
-    worst = std::max(worst, over_bound(rms, k + 1));
+    worst = std::max(worst, over_steps_bound(rms, error_, static_cast<double>(k + 1)));
   }
   return windows_ ? std::max(worst, window_ratio(a, b)) : worst;
-}
-
-double SequenceMerge::over_bound(double rms, std::size_t steps) const {
-  return rms / (error_ * std::sqrt(2.0 * static_cast<double>(steps)));
 }
 
 double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
@@ -76,7 +73,7 @@ double SequenceMerge::window_ratio(const Cluster& a, const Cluster& b) const {
       const FitSums X = x_only(a.steps[s] + b.steps[s]);  // both clusters' positions at frame s
       if (!(X.n > 0.0)) continue;
       const double rms = std::sqrt(centred_difference(Ua, Ub, step_centres_[s]).sse(X) / X.n);
-      worst = std::max(worst, over_bound(rms, k - s + 1));
+      worst = std::max(worst, over_steps_bound(rms, error_, static_cast<double>(k - s + 1)));
     }
   }
   return worst;

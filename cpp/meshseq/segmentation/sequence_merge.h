@@ -77,8 +77,6 @@ class SequenceMerge {
   void compose(Cluster& c) const;
   double ratio(const Cluster& a, const Cluster& b) const;
   double window_ratio(const Cluster& a, const Cluster& b) const;
-  // An RMS difference over what `steps` steps' errors add up to: error x sqrt(2 steps).
-  double over_bound(double rms, std::size_t steps) const;
   bool apart_from_still(int a, int b) const;
 
   Adjacency adj_;  // a copy, as SequenceRelaxation keeps
