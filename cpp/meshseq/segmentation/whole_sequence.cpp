@@ -149,10 +149,6 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   };
   kinds_on_positions(p.t_static, nullptr, false);
   relax();
-  // SurfaceKinds of the current clusters, read on the frames' own surfaces (a registered
-  // sequence), which neither flatten a stretch nor carry the tracking's error, nor drag a still
-  // part along with its neighbour; still_only: the stillness test alone. Its changes; none read
-  // when there is no frame to read.
   // A test on the surfaces (SurfaceKinds, SurfaceStretchMerge) given the frames it asks for;
   // false when it asks for none.
   auto read_surfaces = [&](auto& test, const char* stage) {
@@ -161,6 +157,10 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     tick(stage);
     return true;
   };
+  // SurfaceKinds of the current clusters, read on the frames' own surfaces (a registered
+  // sequence), which neither flatten a stretch nor carry the tracking's error, nor drag a still
+  // part along with its neighbour; still_only: the stillness test alone. Its changes; none read
+  // when there is no frame to read.
   auto kinds_on_surfaces = [&](bool still_only) -> std::optional<std::vector<KindChange>> {
     SurfaceKinds k(seg.labels(), kinds_of(seg), X0, p.t_transf, seg.steps(), still_only);
     if (!read_surfaces(k, "kinds on the surfaces")) return std::nullopt;
