@@ -78,16 +78,44 @@ std::vector<std::vector<int>> clusters_within(const Adjacency& adj, const std::v
   const std::size_t n = labels.size();
   std::vector<std::vector<int>> near(n);
   for (std::size_t v = 0; v < n; ++v) near[v] = {labels[v]};
-  for (int r = 0; r < rings; ++r) {
-    std::vector<std::vector<int>> next = near;
-    for (std::size_t v = 0; v < n; ++v)
-      for (int u : adj.neighbours(static_cast<int>(v))) next[v].insert(next[v].end(), near[u].begin(), near[u].end());
-    for (auto& s : next) {
-      std::sort(s.begin(), s.end());
-      s.erase(std::unique(s.begin(), s.end()), s.end());
+  if (rings <= 0) return near;
+  // A label reaches a vertex of another one through a vertex of its own on a border (the first
+  // step of a shortest path leaves its region), so a breadth-first search of `rings` steps from
+  // each label's border vertices finds every vertex it reaches; the others keep their own label
+  // alone. (The adjacency is symmetric.)
+  std::vector<std::pair<int, int>> border;  // (label, vertex)
+  for (std::size_t v = 0; v < n; ++v)
+    for (int u : adj.neighbours(static_cast<int>(v)))
+      if (labels[u] != labels[v]) {
+        border.emplace_back(labels[v], static_cast<int>(v));
+        break;
+      }
+  std::sort(border.begin(), border.end());
+  std::vector<std::size_t> seen(n, 0);  // the search (1-based) that last reached a vertex
+  std::vector<int> wave, next;
+  std::size_t search = 0;
+  for (std::size_t b = 0; b < border.size();) {
+    const int label = border[b].first;
+    ++search;
+    wave.clear();
+    for (; b < border.size() && border[b].first == label; ++b) {
+      seen[border[b].second] = search;
+      wave.push_back(border[b].second);
     }
-    near.swap(next);
+    for (int r = 0; r < rings && !wave.empty(); ++r) {
+      next.clear();
+      for (int v : wave)
+        for (int u : adj.neighbours(v))
+          if (seen[u] != search) {
+            seen[u] = search;
+            next.push_back(u);
+            if (labels[u] != label) near[u].push_back(label);
+          }
+      wave.swap(next);
+    }
   }
+  for (auto& s : near)
+    if (s.size() > 1) std::sort(s.begin(), s.end());
   return near;
 }
 

@@ -105,13 +105,19 @@ std::size_t relax_boundaries(const Adjacency& adj, const StepPoints& P, std::vec
     for (std::size_t v = 0; v < n; ++v) {
       const int own = label[v];
       if (own < 0) continue;
-      const bool still = (P.Y[v] - P.X[v]).norm() < t_static;
+      // Its own residual and whether it is still, once a neighbour of another cluster asks
+      // (most vertices have none).
+      int still = -1;
       int best = own;
-      double best_r = (motion[own].apply(P.X[v]) - P.Y[v]).norm();
+      double best_r = -1.0;
       for (int u : adj.neighbours(static_cast<int>(v))) {
         const int c = label[u];
         if (c < 0 || c == own || c == best || !(active[c] || active[own])) continue;
-        if (kinds[c] == ClusterKind::static_ && !still) continue;
+        if (kinds[c] == ClusterKind::static_) {
+          if (still < 0) still = (P.Y[v] - P.X[v]).norm() < t_static;
+          if (!still) continue;
+        }
+        if (best_r < 0.0) best_r = (motion[own].apply(P.X[v]) - P.Y[v]).norm();
         const double rc = (motion[c].apply(P.X[v]) - P.Y[v]).norm();
         if (rc < best_r) {
           best_r = rc;

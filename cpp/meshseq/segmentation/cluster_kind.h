@@ -10,6 +10,7 @@
 #include "meshseq/fit/horn.h"
 #include "meshseq/fit/residuals.h"
 #include "meshseq/fit/stretch_fit.h"
+#include "meshseq/segmentation/label_slots.h"
 
 namespace meshseq {
 
@@ -73,8 +74,12 @@ inline void trade_labels(std::vector<int>& labels, int a, int b) {
 inline std::map<int, FitSums> step_sums_by_label(const std::vector<int>& labels, const std::vector<Eigen::Vector3d>& X,
                                                  const std::vector<Eigen::Vector3d>& D, Eigen::Vector3d& c) {
   c = centroid(X);
+  const LabelSlots slots(labels);
+  const std::vector<FitSums> by_slot =
+      sums_by_label(slots, [&](std::size_t v) { return Eigen::Vector3d(X[v] - c); },
+                    [&](std::size_t v) { return Eigen::Vector3d(X[v] + D[v] - c); });
   std::map<int, FitSums> S;
-  for (std::size_t v = 0; v < X.size(); ++v) S[labels[v]].add(X[v] - c, X[v] + D[v] - c);
+  for (std::size_t j = 0; j < by_slot.size(); ++j) S.emplace_hint(S.end(), slots.ids[j], by_slot[j]);
   return S;
 }
 

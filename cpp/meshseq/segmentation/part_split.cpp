@@ -7,6 +7,7 @@
 #include <set>
 
 #include "meshseq/segmentation/decompose.h"
+#include "meshseq/segmentation/label_slots.h"
 
 namespace meshseq {
 
@@ -34,16 +35,20 @@ void PartSplit::add_pair(const std::vector<Eigen::Vector3d>& A, const std::vecto
 void PartSplit::add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& Xf) {
   if (Xf.size() != from.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
   if (pass_ == 0) {
-    std::map<int, FitSums> S;
-    for (std::size_t v = 0; v < from.points.size(); ++v) S[labels_[v]].add(from.points[v], from(Xf[v]));
-    std::map<int, Motion> M;
-    for (const auto& [id, s] : S) {
-      M[id] = fit_motion(kind_of_.at(id), s);
-      sse_[id] += M[id].sse(s);
+    const LabelSlots slots(labels_);
+    const std::vector<FitSums> S =
+        sums_by_label(slots, [&](std::size_t v) { return from.points[v]; }, [&](std::size_t v) { return from(Xf[v]); });
+    std::vector<Motion> M(S.size());
+    std::map<int, FitSums> by_id;
+    for (std::size_t j = 0; j < S.size(); ++j) {
+      const int id = slots.ids[j];
+      M[j] = fit_motion(kind_of_.at(id), S[j]);
+      sse_[id] += M[j].sse(S[j]);
+      by_id.emplace_hint(by_id.end(), id, S[j]);
     }
     for (std::size_t v = 0; v < from.points.size(); ++v)
-      residual_[v] += (M[labels_[v]].apply(from.points[v]) - from(Xf[v])).squaredNorm();
-    sums_.push_back(std::move(S));
+      residual_[v] += (M[slots.slot[v]].apply(from.points[v]) - from(Xf[v])).squaredNorm();
+    sums_.push_back(std::move(by_id));
   } else {
     for (auto& c : candidates_) {
       if (c.done) continue;

@@ -10,17 +10,17 @@ namespace meshseq {
 
 namespace {
 
-// The vertex and its n nearest neighbours (by distance at frame i) inside the region.
-std::vector<int> extended_of(int v, const Adjacency& adj, const std::vector<char>& in_region,
-                             const StepPoints& P, int n) {
-  std::vector<std::pair<double, int>> cand;
+// The vertex and its n nearest neighbours (by distance at frame i) inside the region, appended
+// to `ext`; `cand` is scratch space.
+void extended_of(int v, const Adjacency& adj, const std::vector<char>& in_region, const StepPoints& P, int n,
+                 std::vector<std::pair<double, int>>& cand, std::vector<int>& ext) {
+  cand.clear();
   for (int u : adj.neighbours(v))
     if (in_region[u]) cand.emplace_back((P.X[u] - P.X[v]).squaredNorm(), u);
   const std::size_t keep = std::min<std::size_t>(cand.size(), static_cast<std::size_t>(std::max(n, 0)));
   std::partial_sort(cand.begin(), cand.begin() + keep, cand.end());
-  std::vector<int> ext{v};
+  ext.push_back(v);
   for (std::size_t k = 0; k < keep; ++k) ext.push_back(cand[k].second);
-  return ext;
 }
 
 }  // namespace
@@ -31,15 +31,25 @@ std::vector<Piece> grow_clusters(const Adjacency& adj, const std::vector<int>& r
   std::vector<char> in_region(n, 0);
   for (int v : region) in_region[v] = 1;
 
-  // Seed scores: E_T of the rigid fit of each vertex's extended cluster.
+  // Seed scores: E_T of the rigid fit of each vertex's extended cluster. The extended clusters
+  // lie one after the other in one array (one allocation per vertex took a fifth of the
+  // growing): seed k's is ext_all[ext_at[k] .. ext_at[k + 1]), a range of vertex ids.
   std::vector<std::pair<double, int>> seeds;
   seeds.reserve(region.size());
-  std::vector<std::vector<int>> seed_ext(region.size());
+  std::vector<int> ext_all;
+  std::vector<std::size_t> ext_at{0};
+  ext_at.reserve(region.size() + 1);
+  std::vector<std::pair<double, int>> cand;
   for (std::size_t k = 0; k < region.size(); ++k) {
-    const int v = region[k];
-    seed_ext[k] = extended_of(v, adj, in_region, P, p.neighbours);
-    const Motion m = fit_rigid(sums_of(seed_ext[k], P));
-    seeds.emplace_back(residual_stats(m, seed_ext[k], P.X, P.Y).error(p.error), static_cast<int>(k));
+    extended_of(region[k], adj, in_region, P, p.neighbours, cand, ext_all);
+    ext_at.push_back(ext_all.size());
+  }
+  auto seed_ext = [&](std::size_t k) {
+    return Adjacency::Range{ext_all.data() + ext_at[k], ext_all.data() + ext_at[k + 1]};
+  };
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    const Motion m = fit_rigid(sums_of(seed_ext(k), P));
+    seeds.emplace_back(residual_stats(m, seed_ext(k), P.X, P.Y).error(p.error), static_cast<int>(k));
   }
   std::sort(seeds.begin(), seeds.end());
 
@@ -56,7 +66,7 @@ std::vector<Piece> grow_clusters(const Adjacency& adj, const std::vector<int>& r
     clusters.emplace_back();
     std::vector<int>& members = clusters.back();
     FitSums sums;
-    Motion m = fit_rigid(sums_of(seed_ext[seed.second], P));
+    Motion m = fit_rigid(sums_of(seed_ext(seed.second), P));
     ClusterKind model = ClusterKind::rigid;
     std::size_t fitted_size = 0;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
@@ -75,7 +85,7 @@ std::vector<Piece> grow_clusters(const Adjacency& adj, const std::vector<int>& r
     };
     auto refit = [&]() {
       // The extended cluster stands in for the cluster until the cluster alone is enough.
-      m = members.size() >= 4 ? fit_motion(model, sums) : fit_rigid(sums_of(seed_ext[seed.second], P));
+      m = members.size() >= 4 ? fit_motion(model, sums) : fit_rigid(sums_of(seed_ext(seed.second), P));
       fitted_size = members.size();
       decltype(heap) fresh;
       std::vector<int> still;

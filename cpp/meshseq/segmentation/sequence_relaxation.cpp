@@ -13,21 +13,28 @@ SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> la
                                        std::map<int, ClusterKind> kind_of, const std::vector<Eigen::Vector3d>& X0,
                                        int band, std::size_t min_size)
     : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), band_(band),
-      min_size_(min_size) {
+      min_size_(min_size), slots_(labels_) {
   prepare_band();
 }
 
 // The vertices within band_ rings of a boundary, each with the clusters within band_ rings.
 void SequenceRelaxation::prepare_band() {
   const std::vector<std::vector<int>> near = clusters_within(adj_, labels_, band_);
+  slots_ = LabelSlots(labels_);
   band_vertices_.clear();
   costs_.clear();
+  cost_slots_.clear();
   for (std::size_t v = 0; v < near.size(); ++v) {
     if (near[v].size() < 2) continue;
     band_vertices_.push_back(static_cast<int>(v));
     std::vector<std::pair<int, double>> c;
-    for (int l : near[v]) c.emplace_back(l, 0.0);
+    std::vector<int> cs;
+    for (int l : near[v]) {
+      c.emplace_back(l, 0.0);
+      cs.push_back(slots_.of(l));
+    }
     costs_.push_back(std::move(c));
+    cost_slots_.push_back(std::move(cs));
   }
 }
 
@@ -41,17 +48,18 @@ void SequenceRelaxation::add_pair(const std::vector<Eigen::Vector3d>& A, const s
 // Every cluster's motion from `from` to `to` (both in from's reference), and the band's costs.
 void SequenceRelaxation::add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to) {
   if (to.size() != labels_.size()) throw std::invalid_argument("SequenceRelaxation: one position per frame-0 vertex");
-  std::map<int, FitSums> sums;
-  for (std::size_t v = 0; v < labels_.size(); ++v) sums[labels_[v]].add(from.points[v], from(to[v]));
-  std::map<int, Motion> m;
-  for (const auto& [id, S] : sums) {
-    const auto k = kind_of_.find(id);
-    m[id] = fit_motion(k == kind_of_.end() ? ClusterKind::rigid : k->second, S);
+  const std::vector<FitSums> sums =
+      sums_by_label(slots_, [&](std::size_t v) { return from.points[v]; }, [&](std::size_t v) { return from(to[v]); });
+  std::vector<Motion> m(sums.size());
+  for (std::size_t j = 0; j < sums.size(); ++j) {
+    const auto k = kind_of_.find(slots_.ids[j]);
+    m[j] = fit_motion(k == kind_of_.end() ? ClusterKind::rigid : k->second, sums[j]);
   }
   for (std::size_t k = 0; k < band_vertices_.size(); ++k) {
     const int v = band_vertices_[k];
     const Eigen::Vector3d y = from(to[v]);
-    for (auto& [id, total] : costs_[k]) total += (m.at(id).apply(from.points[v]) - y).squaredNorm();
+    for (std::size_t j = 0; j < costs_[k].size(); ++j)
+      costs_[k][j].second += (m[cost_slots_[k][j]].apply(from.points[v]) - y).squaredNorm();
   }
 }
 

@@ -32,6 +32,7 @@
 #include "meshseq/fit/centred_points.h"
 #include "meshseq/segmentation/adjacency.h"
 #include "meshseq/segmentation/cluster_kind.h"
+#include "meshseq/segmentation/label_slots.h"
 
 namespace meshseq {
 
@@ -53,6 +54,8 @@ class SequenceRelaxation {
   std::size_t min_size_;
   std::vector<int> band_vertices_;
   std::vector<std::vector<std::pair<int, double>>> costs_;  // per band vertex: (cluster, total)
+  LabelSlots slots_;                            // of labels_, as prepare_band() last saw them
+  std::vector<std::vector<int>> cost_slots_;    // per band vertex: the slot of each of its clusters
   void prepare_band();
   void add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& to);
   void dissolve_shrunk(const std::vector<int>& before);
