@@ -66,6 +66,34 @@ TEST_CASE("OFF and ASCII PLY give the same mesh; binary PLY round-trips", "[io]"
   CHECK(!fs::exists(out + ".tmp"));
 }
 
+TEST_CASE("Numbers in every form strtod reads; OFF comments anywhere", "[io]") {
+  // A '+' sign, exponents, hexadecimal, an underflow to zero, CRLF line ends, tabs, relative
+  // face indices, and trailing values (w, colours) that are ignored.
+  const auto obj = write("forms.obj",
+                         "v +1.5e-3\t-2E+2 0x1p-2\r\nv .5 5. 1e-400 1.0\nv  -0.0  3 +7\nf 1/1/1 -2//2 3\n");
+  const TriangleMesh a = read_mesh(obj);
+  REQUIRE(a.V.size() == 3);
+  CHECK(a.V[0] == Eigen::Vector3d(1.5e-3, -200.0, 0.25));
+  CHECK(a.V[1] == Eigen::Vector3d(0.5, 5.0, 0.0));
+  CHECK(a.V[2] == Eigen::Vector3d(-0.0, 3.0, 7.0));
+  CHECK(a.V[0].x() == std::strtod("1.5e-3", nullptr));  // the same value, to the last bit
+  REQUIRE(a.F.size() == 1);
+  CHECK(a.F[0] == std::array<int, 3>{0, 1, 2});
+  const auto off = write("comments.off",
+                         "# made by hand\nOFF # the header\n3 1 0\n0.1 0 0 255 0 0\n# the second vertex\n"
+                         "1 0 0\n0 1 +1e0\n# faces\n3 0 1 2 # one\n");
+  const TriangleMesh b = read_mesh(off);
+  REQUIRE(b.V.size() == 3);
+  CHECK(b.V[0].x() == 0.1);
+  CHECK(b.V[2].z() == 1.0);
+  REQUIRE(b.F.size() == 1);
+  CHECK(b.F[0] == std::array<int, 3>{0, 1, 2});
+  CHECK(error_of(write("badnum.off", "OFF\n3 1 0\n0 0 0\n1 0x 0\n0 1 0\n3 0 1 2\n"))
+            .find("vertex 1: malformed coordinate '0x'") != std::string::npos);
+  CHECK(error_of(write("badface.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n")).find("line 4: malformed face") !=
+        std::string::npos);
+}
+
 TEST_CASE("Bad files are refused with the file named", "[io]") {
   CHECK(error_of((tmpdir() / "missing.obj").string()).find("missing.obj: cannot open") != std::string::npos);
   CHECK(error_of(write("empty.obj", "# nothing\n")).find("empty mesh") != std::string::npos);

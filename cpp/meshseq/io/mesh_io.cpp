@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 namespace meshseq {
 
@@ -26,6 +28,36 @@ std::string read_all(const std::string& path) {
   std::fclose(f);
   if (err) fail(path, "read error");
   return data;
+}
+
+// The number at r, after spaces and tabs, read as strtod / strtoll read it; r moves past it.
+// False when there is none. std::from_chars gives the same correctly rounded value several
+// times faster (reading the horse's 48 OBJ frames: most of the time went to strtod); what it
+// does not read as strtod would (a '+' sign, hexadecimal, a value out of range) goes to
+// strtod / strtoll itself. `r` must point into a null-terminated string.
+template <class T>
+bool parse_number(const char*& r, const char* e, T& out) {
+  while (r < e && (*r == ' ' || *r == '\t')) ++r;
+  if (r < e && *r != '+') {
+    std::from_chars_result got;
+    if constexpr (std::is_floating_point_v<T>)
+      got = std::from_chars(r, e, out, std::chars_format::general);
+    else
+      got = std::from_chars(r, e, out, 10);
+    const bool hex = std::is_floating_point_v<T> && got.ptr < e && (*got.ptr == 'x' || *got.ptr == 'X');
+    if (got.ec == std::errc() && !hex) {
+      r = got.ptr;
+      return true;
+    }
+  }
+  char* q;
+  if constexpr (std::is_floating_point_v<T>)
+    out = std::strtod(r, &q);
+  else
+    out = std::strtoll(r, &q, 10);
+  if (q == r) return false;
+  r = q;
+  return true;
 }
 
 std::string lower_ext(const std::string& path) {
@@ -68,14 +100,10 @@ TriangleMesh read_obj(const std::string& path, const std::string& data) {
     pos = end + 1;
     while (s < e && (*s == ' ' || *s == '\t')) ++s;
     if (s + 1 < e && s[0] == 'v' && (s[1] == ' ' || s[1] == '\t')) {
-      char* q;
       double c[3];
       const char* r = s + 1;
-      for (int k = 0; k < 3; ++k) {
-        c[k] = std::strtod(r, &q);
-        if (q == r) fail(path, "line " + std::to_string(line) + ": malformed vertex");
-        r = q;
-      }
+      for (int k = 0; k < 3; ++k)
+        if (!parse_number(r, e, c[k])) fail(path, "line " + std::to_string(line) + ": malformed vertex");
       m.V.emplace_back(c[0], c[1], c[2]);
     } else if (s + 1 < e && s[0] == 'f' && (s[1] == ' ' || s[1] == '\t')) {
       poly.clear();
@@ -83,13 +111,11 @@ TriangleMesh read_obj(const std::string& path, const std::string& data) {
       while (r < e) {
         while (r < e && (*r == ' ' || *r == '\t' || *r == '\r')) ++r;
         if (r >= e) break;
-        char* q;
-        long long idx = std::strtoll(r, &q, 10);
-        if (q == r) fail(path, "line " + std::to_string(line) + ": malformed face");
+        long long idx;
+        if (!parse_number(r, e, idx)) fail(path, "line " + std::to_string(line) + ": malformed face");
         if (idx < 0) idx = static_cast<long long>(m.V.size()) + idx + 1;  // relative index
         if (idx == 0) fail(path, "line " + std::to_string(line) + ": face index 0 (OBJ indices start at 1)");
         poly.push_back(idx - 1);
-        r = q;
         while (r < e && *r != ' ' && *r != '\t' && *r != '\r') ++r;  // skip /vt/vn
       }
       add_polygon(path, poly, line, m);
@@ -99,61 +125,84 @@ TriangleMesh read_obj(const std::string& path, const std::string& data) {
 }
 
 // ---- OFF ----------------------------------------------------------------------------
-TriangleMesh read_off(const std::string& path, const std::string& data) {
-  std::istringstream in(data);
-  std::string tok;
-  auto next = [&](std::string& t) {
-    while (in >> t) {
-      if (t[0] == '#') {
-        std::string rest;
-        std::getline(in, rest);
-        continue;
-      }
-      return true;
+// Whitespace-separated tokens over the file's text; a token that starts with '#' drops the
+// rest of its line (a comment).
+class OffTokens {
+ public:
+  explicit OffTokens(const std::string& data) : p_(data.c_str()), e_(data.c_str() + data.size()) {}
+  // The next token [b, t), skipping comments; false at the end of the file.
+  bool next(const char*& b, const char*& t) {
+    while (true) {
+      while (p_ < e_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+      if (p_ >= e_) return false;
+      b = p_;
+      while (p_ < e_ && !std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+      t = p_;
+      if (*b != '#') return true;
+      skip_line();
     }
-    return false;
-  };
-  if (!next(tok)) fail(path, "empty file");
-  long long nv, nf, ne;
-  if (tok.size() >= 3 && tok.compare(tok.size() - 3, 3, "OFF") == 0) {
-    if (tok != "OFF") fail(path, "unsupported OFF variant '" + tok + "'");
-    if (!next(tok)) fail(path, "missing vertex count");
+  }
+  // An integer after whitespace and comments, as a stream's >> reads it (it may end where a
+  // token does not: "3/4" reads 3).
+  bool integer(long long& out) {
+    while (true) {
+      while (p_ < e_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+      if (p_ >= e_ || *p_ != '#') break;
+      skip_line();
+    }
+    return p_ < e_ && parse_number(p_, e_, out);
+  }
+  void skip_line() {
+    while (p_ < e_ && *p_ != '\n') ++p_;
+    if (p_ < e_) ++p_;
+  }
+
+ private:
+  const char* p_;
+  const char* e_;
+};
+
+TriangleMesh read_off(const std::string& path, const std::string& data) {
+  OffTokens in(data);
+  const char *b, *t;
+  auto token = [&]() { return std::string(b, t); };
+  if (!in.next(b, t)) fail(path, "empty file");
+  long long nv = 0, nf = 0;
+  if (t - b >= 3 && std::string(t - 3, t) == "OFF") {
+    if (token() != "OFF") fail(path, "unsupported OFF variant '" + token() + "'");
+    if (!in.next(b, t)) fail(path, "missing vertex count");
   }
   try {
-    nv = std::stoll(tok);
-    if (!next(tok)) throw std::invalid_argument("");
-    nf = std::stoll(tok);
-    if (!next(tok)) throw std::invalid_argument("");
-    ne = std::stoll(tok);
+    nv = std::stoll(token());
+    if (!in.next(b, t)) throw std::invalid_argument("");
+    nf = std::stoll(token());
+    if (!in.next(b, t)) throw std::invalid_argument("");
+    (void)std::stoll(token());  // the edge count, unused
   } catch (const std::exception&) {
     fail(path, "malformed OFF header");
   }
-  (void)ne;
   if (nv < 0 || nf < 0) fail(path, "negative counts in the OFF header");
   TriangleMesh m;
   m.V.reserve(static_cast<std::size_t>(nv));
   for (long long k = 0; k < nv; ++k) {
     double c[3];
     for (double& x : c) {
-      if (!next(tok)) fail(path, "file ends after " + std::to_string(k) + " of " + std::to_string(nv) + " vertices");
-      char* q;
-      x = std::strtod(tok.c_str(), &q);
-      if (*q) fail(path, "vertex " + std::to_string(k) + ": malformed coordinate '" + tok + "'");
+      if (!in.next(b, t)) fail(path, "file ends after " + std::to_string(k) + " of " + std::to_string(nv) + " vertices");
+      const char* r = b;
+      if (!parse_number(r, t, x) || r != t)
+        fail(path, "vertex " + std::to_string(k) + ": malformed coordinate '" + token() + "'");
     }
     m.V.emplace_back(c[0], c[1], c[2]);
-    // colour or other trailing values on the line are ignored
-    std::string rest;
-    std::getline(in, rest);
+    in.skip_line();  // colour or other trailing values on the line are ignored
   }
   std::vector<long long> poly;
   for (long long k = 0; k < nf; ++k) {
     long long cnt;
-    if (!(in >> cnt)) fail(path, "file ends after " + std::to_string(k) + " of " + std::to_string(nf) + " faces");
+    if (!in.integer(cnt)) fail(path, "file ends after " + std::to_string(k) + " of " + std::to_string(nf) + " faces");
     poly.resize(static_cast<std::size_t>(std::max(0LL, cnt)));
     for (auto& i : poly)
-      if (!(in >> i)) fail(path, "face " + std::to_string(k) + ": malformed");
-    std::string rest;
-    std::getline(in, rest);
+      if (!in.integer(i)) fail(path, "face " + std::to_string(k) + ": malformed");
+    in.skip_line();
     add_polygon(path, poly, static_cast<std::size_t>(k), m);
   }
   return m;
@@ -200,10 +249,10 @@ class PlyBody {
     if (format_ == 0) {
       while (pos_ < d_.size() && std::isspace(static_cast<unsigned char>(d_[pos_]))) ++pos_;
       if (pos_ >= d_.size()) fail(path_, "file ends early");
-      char* q;
-      const double v = std::strtod(d_.c_str() + pos_, &q);
-      if (q == d_.c_str() + pos_) fail(path_, "malformed value in the PLY body");
-      pos_ = static_cast<std::size_t>(q - d_.c_str());
+      const char* r = d_.c_str() + pos_;
+      double v;
+      if (!parse_number(r, d_.c_str() + d_.size(), v)) fail(path_, "malformed value in the PLY body");
+      pos_ = static_cast<std::size_t>(r - d_.c_str());
       return v;
     }
     const std::size_t sz = ply_size(t);
