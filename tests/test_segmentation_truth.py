@@ -300,3 +300,30 @@ def test_a_sequence_saved_unwelded_is_segmented_as_welded(clean_sequence):
     assert len(unwelded.final_clusters) == len(welded.final_clusters)
     assert meshseq.adjusted_rand_index(unwelded.labels[0], welded.labels[0][corners]) == 1.0
     assert sorted(c["first_frame"] for c in unwelded.clusters) == sorted(c["first_frame"] for c in welded.clusters)
+
+
+def test_a_small_separate_part_that_turns_on_its_own_is_a_cluster_of_its_own(clean_sequence):
+    """Beside the tube, a separate short tube of 34 vertices (0.8 %, under min_cluster) that turns
+    about its own centre from frame 6 (the step from frame 5). Before, it joined the cluster
+    whose motion mapped it best, whatever the residual, and spoiled that cluster's fit."""
+    seq = clean_sequence
+    V0 = seq.frames[0][0]
+    B, BF = synthetic.tube_mesh(0.15, 0.05, 3, 8)
+    B = B + V0.max(0) + np.array([0.1, 0.0, 0.0]) - B.min(0)
+    c = B.mean(0)
+    frames = []
+    for f, (V, F) in enumerate(seq.frames):
+        t = 0.15 * max(0, f - 5)
+        R = np.array([[np.cos(t), -np.sin(t), 0.0], [np.sin(t), np.cos(t), 0.0], [0.0, 0.0, 1.0]])
+        frames.append((np.vstack([V, (B - c) @ R.T + c]), np.vstack([F, BF + len(V)])))
+    result = meshseq.segment(frames)
+    labels = result.labels[0]
+    n = len(V0)
+    assert meshseq.adjusted_rand_index(labels[:n], seq.parts) >= 0.99
+    for part, (kind, start) in enumerate(zip(seq.kinds, seq.starts)):
+        ids, counts = np.unique(labels[:n][seq.parts == part], return_counts=True)
+        cl = result.cluster(int(ids[counts.argmax()]))
+        assert (cl["kind"], cl["first_frame"]) == (kind, start), f"part {part}"
+    assert len(np.unique(labels[n:])) == 1 and labels[n] not in labels[:n]
+    assert result.cluster(int(labels[n]))["kind"] == "rigid"
+    assert result.cluster(int(labels[n]))["first_frame"] == 5

@@ -350,6 +350,47 @@ TEST_CASE("Vertices in no triangle join the cluster whose motion they share, not
   CHECK(labels[n + 1] == labels[n - 1]);   // the moving one with the moving half
 }
 
+TEST_CASE("A small separate piece that moves on its own stays a cluster, dated when it starts",
+          "[segmenter]") {
+  // The strip of 10 x 3 quads, its right half moving up from step 0, and beside it a separate
+  // square of 2 x 2 quads (9 vertices, under min_cluster) that is still at step 0 and turns
+  // about its own centre at step 1. Taken into any cluster, it would spoil that cluster's fit.
+  TriangleMesh m = strip(10, 3);
+  const int n = static_cast<int>(m.V.size());
+  const TriangleMesh sq = test::grid(2, 2);
+  for (const auto& v : sq.V) m.V.push_back(v * 0.5 + Eigen::Vector3d(2.0, 6.0, 0.0));
+  for (const auto& f : sq.F) m.F.push_back({f[0] + n, f[1] + n, f[2] + n});
+  Params p = params();
+  p.min_cluster = 0.2;  // 29 vertices: the square is under it
+  Segmenter seg(m, p);
+  std::vector<Eigen::Vector3d> X = m.V;
+  const Eigen::Vector3d c(2.5, 6.5, 0.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int step = 0; step < 3; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d::Zero());
+    for (int v = 0; v < n; ++v)
+      if (m.V[v].x() > 5.0) D[v] = Eigen::Vector3d(0, 0, 0.5);
+    if (step >= 1)
+      for (std::size_t v = n; v < X.size(); ++v) D[v] = R * (X[v] - c) + c - X[v];
+    seg.add_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto labels = seg.labels();
+  CHECK(std::set<int>(labels.begin(), labels.end()).size() == 3);
+  CHECK(labels[0] != labels[n - 1]);  // the strip's still and moving halves
+  for (std::size_t v = n; v < labels.size(); ++v) {
+    CHECK(labels[v] == labels[n]);  // the square, one cluster of its own
+    CHECK(labels[v] != labels[0]);
+    CHECK(labels[v] != labels[n - 1]);
+  }
+  const ClusterRecord& square = seg.clusters().at(labels[n]);
+  CHECK(square.kind == ClusterKind::rigid);
+  CHECK(square.first_frame == 1);
+  // The strip's halves are exact: the still half static from step 0, the moving one rigid.
+  CHECK(seg.clusters().at(labels[0]).kind == ClusterKind::static_);
+  CHECK(seg.clusters().at(labels[n - 1]).first_frame == 0);
+}
+
 TEST_CASE("Two clusters that trade vertices trade kinds and motions, and the refit follows", "[segmenter]") {
   // The strip whose part x > 6 turns from step 3: the still cluster and the turning one trade
   // vertices, as SequenceDates::still_roots trades them, then kinds: each id keeps its first

@@ -260,18 +260,22 @@ void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
   for (std::size_t s = 0; s < live_.size(); ++s) sums[s] = sums_of(live_[s].members, P);
   std::vector<std::vector<int>> nb = neighbour_slots(slot_of);
   std::vector<char> dead(live_.size(), 0);
+  std::vector<char> alone(live_.size(), 0);  // a piece with no neighbour that no motion explains
 
   while (true) {
     int small = -1;
     for (std::size_t s = 0; s < live_.size(); ++s)
-      if (!dead[s] && touched[s] && live_[s].members.size() < min_size &&
+      if (!dead[s] && !alone[s] && touched[s] && live_[s].members.size() < min_size &&
           (small < 0 || live_[s].members.size() < live_[small].members.size()))
         small = static_cast<int>(s);
     if (small < 0) break;
     // A piece with no neighbour (a vertex in no triangle, a small separate component: an eye,
-    // a button) has only its motion to go by: it may join any cluster.
+    // a button) has only its motion to go by: it may join any cluster whose motion maps it
+    // within t_transf, as growing would take it; one that moves on its own stays a cluster (in
+    // another one it would spoil that cluster's fit, and with it the cluster's later steps).
     std::vector<int> candidates = nb[small];
-    if (candidates.empty())
+    const bool separate = candidates.empty();
+    if (separate)
       for (std::size_t t = 0; t < live_.size(); ++t)
         if (!dead[t] && static_cast<int>(t) != small) candidates.push_back(static_cast<int>(t));
     if (candidates.empty()) break;
@@ -295,6 +299,10 @@ void Segmenter::merge_small(const StepPoints& P, std::vector<char>& touched) {
         best = e;
         target = t;
       }
+    }
+    if (separate && !(best <= p_.t_transf)) {
+      alone[small] = 1;
+      continue;
     }
     Live& S = live_[small];
     Live& T = live_[target];
