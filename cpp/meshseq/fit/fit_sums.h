@@ -26,6 +26,19 @@ struct FitSums {
     syx.noalias() += y * x.transpose();
     syy += y.squaredNorm();
   }
+  // add() in two halves, for pairs whose x stay while their y change (the same x over many
+  // frames): the x half once, then the y half each time, into a copy. Each sum gets the same
+  // additions in the same order as add() gives it, so the result is add()'s to the last bit.
+  void add_x(const Eigen::Vector3d& x) {
+    n += 1.0;
+    sx += x;
+    sxx.noalias() += x * x.transpose();
+  }
+  void add_y(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+    sy += y;
+    syx.noalias() += y * x.transpose();
+    syy += y.squaredNorm();
+  }
   FitSums& operator+=(const FitSums& o) {
     n += o.n; sx += o.sx; sy += o.sy; sxx += o.sxx; syx += o.syx; syy += o.syy;
     return *this;

@@ -50,19 +50,34 @@ void PartSplit::add(const CentredPoints& from, const std::vector<Eigen::Vector3d
       residual_[v] += (M[slots.slot[v]].apply(from.points[v]) - from(Xf[v])).squaredNorm();
     sums_.push_back(std::move(by_id));
   } else {
+    // Every vertex's position in from's reference, once for all candidates.
+    std::vector<Eigen::Vector3d> Y(Xf.size());
+    for (std::size_t v = 0; v < Xf.size(); ++v) Y[v] = from(Xf[v]);
+    // From frame 0 (add_frame), the x half of each side's sums holds for the whole pass: the
+    // sides change only between passes.
+    const bool same_x = &from == &frame0_;
     for (auto& c : candidates_) {
       if (c.done) continue;
       const ClusterKind kind = kind_of_.at(c.clusters[0]);
       const int K = c.sides();
       std::vector<FitSums> S(K);
-      for (std::size_t k = 0; k < c.members.size(); ++k)
-        S[c.side[k]].add(from.points[c.members[k]], from(Xf[c.members[k]]));
+      if (same_x) {
+        if (frame_ == 0) {
+          c.x_sums.assign(K, FitSums{});
+          for (std::size_t k = 0; k < c.members.size(); ++k) c.x_sums[c.side[k]].add_x(from.points[c.members[k]]);
+        }
+        S = c.x_sums;
+        for (std::size_t k = 0; k < c.members.size(); ++k)
+          S[c.side[k]].add_y(from.points[c.members[k]], Y[c.members[k]]);
+      } else {
+        for (std::size_t k = 0; k < c.members.size(); ++k)
+          S[c.side[k]].add(from.points[c.members[k]], Y[c.members[k]]);
+      }
       std::vector<Motion> M(K);
       for (int j = 0; j < K; ++j) M[j] = fit_motion(kind, S[j]);
       for (std::size_t k = 0; k < c.members.size(); ++k) {
         const int v = c.members[k];
-        const Eigen::Vector3d y = from(Xf[v]);
-        for (int j = 0; j < K; ++j) c.r[j][k] += (M[j].apply(from.points[v]) - y).squaredNorm();
+        for (int j = 0; j < K; ++j) c.r[j][k] += (M[j].apply(from.points[v]) - Y[v]).squaredNorm();
       }
       // RMS, over the points x of `over`, of |(Ma - Mb) x|: how far two sides' motions are there.
       auto apart = [&](const Motion& Ma, const Motion& Mb, const FitSums& over) {

@@ -86,6 +86,7 @@ class PartSplit {
     std::vector<double> best_diff;        // ... and their diff
     std::vector<std::vector<double>> r;   // per side, per member: squared error under its motion
     std::vector<double> diff;             // per frame: how far the piece's motion is from the others'
+    std::vector<FitSums> x_sums;          // per side, the x half of its sums this pass (from frame 0)
     double split_sse = 0.0;               // the error of `best`
     bool done = false;
     int sides() const { return clusters.size() == 1 ? 2 : 3; }
