@@ -74,7 +74,7 @@ def _segment_options(p: argparse.ArgumentParser) -> None:
 
 def _match_options(p: argparse.ArgumentParser) -> None:
     """CPD's options, with MatchOptions' defaults (the one place they are set)."""
-    from .matching.pair import PROJECTIONS, MatchOptions
+    from .matching.options import PROJECTIONS, MatchOptions
 
     d = MatchOptions()
     g = p.add_argument_group("registration (CPD, normalised coordinates; Myronenko & Song 2010)")
@@ -100,7 +100,7 @@ def _match_options(p: argparse.ArgumentParser) -> None:
 
 
 def _options(args):
-    from .matching.pair import MatchOptions
+    from .matching.options import MatchOptions
 
     return MatchOptions(beta=args.beta, lam=args.lam, w=args.w, tol=args.tol, max_iter=args.max_iter,
                         patch=args.patch, smoothing=args.smoothing, predict=args.predict,
@@ -144,7 +144,7 @@ def _summary(result, out: str) -> str:
 
 def _registration_warnings(caught) -> None:
     """Each registration warning as one line on stderr."""
-    from .matching.sequence import RegistrationWarning
+    from .matching.options import RegistrationWarning
 
     for w in caught:
         if issubclass(w.category, RegistrationWarning):

@@ -26,6 +26,7 @@ import numpy as np
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
 from .denoise import smoothing_iterations
+from .options import RegistrationWarning  # noqa: F401  (warned here, defined apart)
 from .pair import MatchOptions, match_pair, predicted_motion
 from .store import MatchDir
 
@@ -45,10 +46,6 @@ def spread_pairs(pairs: int, count: int) -> list[int]:
     if pairs <= count:
         return list(range(pairs))
     return sorted({int(round(x)) for x in np.linspace(0, pairs - 1, count)})
-
-
-class RegistrationWarning(UserWarning):
-    """A frame pair could not be registered (see MatchDir.warnings)."""
 
 
 def _load(spec):

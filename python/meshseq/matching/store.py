@@ -19,7 +19,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .. import _core
-from .pair import DISTORTION_LIMIT, FLIP_LIMIT, MatchOptions, PairMatch
+from .options import DISTORTION_LIMIT, FLIP_LIMIT, MatchOptions, PairMatch
 
 
 def _failure(p: dict) -> str:

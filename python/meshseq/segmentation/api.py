@@ -222,7 +222,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
                  surfaces.
     matching     "auto" (identity when every frame has frame 0's vertices and triangles, CPD
                  otherwise), "identity", "cpd", or the folder of a saved matching (meshseq match).
-    match_options  meshseq.matching.pair.MatchOptions for CPD (None: CPD's defaults).
+    match_options  meshseq.matching.options.MatchOptions for CPD (None: CPD's defaults).
     progress     show progress bars on a terminal.
     Returns a Segmentation whose labels hold one label per vertex of each frame's own mesh.
     Raises MeshError (one line naming the file) on bad input, ValueError on bad parameters.
@@ -230,8 +230,7 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
     import os
     import tempfile
 
-    from ..matching.pair import MatchOptions
-    from ..matching.sequence import match_sequence
+    from ..matching.options import MatchOptions
     from ..matching.store import MatchDir
     from ..tracking import tracks
 
@@ -275,6 +274,8 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
 
     tmp = None
     if mode == "cpd":
+        from ..matching.sequence import match_sequence  # the registration: only when it runs
+
         tmp = tempfile.TemporaryDirectory(prefix="meshseq-match-")
         store = match_sequence(src, match_options or MatchOptions(), tmp.name, progress=progress)
     if store is not None and store.doc["frames"] != len(src):
