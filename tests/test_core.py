@@ -59,7 +59,7 @@ def test_frames_are_parsed_once_then_read_from_their_copies(tmp_path, clean_sequ
     for k, (V, F) in enumerate(clean_sequence.frames[:3]):
         write_obj(tmp_path / f"f{k}.obj", V, F)
     V0, F0 = clean_sequence.frames[0]
-    one = V0.nbytes + F0.astype(np.int32).nbytes + 256
+    one = V0.nbytes + F0.astype(np.int32).nbytes  # raw binary copies
     src = FrameSource(str(tmp_path), budget=one)  # room for one copy
     a = src.mesh(0)
     b = src.mesh(1)
@@ -68,6 +68,7 @@ def test_frames_are_parsed_once_then_read_from_their_copies(tmp_path, clean_sequ
     (tmp_path / "f1.obj").write_text("garbage\n")  # ... frame 1 is parsed again
     again = src.mesh(0)
     assert np.array_equal(again[0], a[0]) and np.array_equal(again[1], a[1])
+    assert np.array_equal(src.vertices(0), a[0])
     assert np.allclose(b[0], clean_sequence.frames[1][0], atol=1e-5)
     with pytest.raises(meshseq.MeshError, match="f1.obj"):
         src.mesh(1)
@@ -77,3 +78,20 @@ def test_frames_are_parsed_once_then_read_from_their_copies(tmp_path, clean_sequ
 
     gc.collect()
     assert not os.path.exists(folder)  # the copies go with the source
+
+
+def test_a_copy_gone_short_is_parsed_again(tmp_path, clean_sequence):
+    """A frame copy cut short (a disk that filled up) is not read as a frame: the file is parsed
+    again, and frame k's vertices read alone are its mesh's."""
+    from conftest import write_obj
+    from meshseq.io.frames import FrameSource
+
+    V0, F0 = clean_sequence.frames[0]
+    write_obj(tmp_path / "f0.obj", V0, F0)
+    src = FrameSource([str(tmp_path / "f0.obj")])
+    V, F = src.mesh(0)
+    path = src._copies[0][0]
+    with open(path, "r+b") as f:
+        f.truncate(os.path.getsize(path) - 24)
+    assert np.array_equal(src.vertices(0), V)
+    assert np.array_equal(src.mesh(0)[1], F)

@@ -21,7 +21,7 @@ def track_steps(src: FrameSource, store: MatchDir):
         if i == len(store):
             yield None, None, track  # the tracking into the last frame
             return
-        V, _ = src.mesh(i)
+        V = src.vertices(i)
         if len(V) != store.doc["vertex_counts"][i]:
             raise ValueError(f"{src.name(i)}: has {len(V)} vertices, the matching expects "
                              f"{store.doc['vertex_counts'][i]}")

@@ -1,10 +1,12 @@
 """Frames of a sequence, read one at a time.
 
 FrameSource wraps either mesh files (read on demand) or (V, F) arrays given by the caller,
-behind one interface: len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32), src.name(k).
-A file is parsed once: its arrays are then copied, as .npy files, to a private temporary folder
+behind one interface: len(src), src.mesh(k) -> (V (n,3) float64, F (m,3) int32),
+src.vertices(k) -> V alone, src.name(k).
+A file is parsed once: its arrays are then copied, as raw binary, to a private temporary folder
 (under ~/.cache when the temporary folder is in memory, tmpfs; removed with the source), and
-later reads load the copy. The whole-sequence stage reads every
+later reads load the copy (np.fromfile with the shape kept here: a .npy header, parsed at every
+load, was a third of the time of reading a copy). The whole-sequence stage reads every
 frame at each of its passes, and parsing OBJ text each time was most of the run; memory still
 holds only the frames in use (method notes: two frames at a time). The copies take at most
 `budget` bytes (default: a quarter of the free space where they go, as the C++
@@ -60,6 +62,11 @@ def default_copy_budget() -> int:
     return _core.default_copy_budget()
 
 
+def _load(path: str, dtype, rows: int) -> np.ndarray:
+    """A (rows, 3) array of dtype saved raw at path; ValueError when the file is short."""
+    return np.fromfile(path, dtype=dtype).reshape(rows, 3)
+
+
 class FrameSource:
     """The frames of a sequence: files read on demand (copied in binary within `budget` bytes
     on disk; None: default_copy_budget()), or arrays held by the caller."""
@@ -76,7 +83,7 @@ class FrameSource:
         else:
             self.paths = None
             self._arrays = [check_arrays(f[0], f[1], f"frame {k}") for k, f in enumerate(frames)]
-        self._copies: dict[int, tuple[str, str]] = {}
+        self._copies: dict[int, tuple[str, str, int, int]] = {}  # V path, F path, rows of V, rows of F
         self._folder = None  # tempfile.TemporaryDirectory, made at the first copy
         self._budget = default_copy_budget() if budget is None else budget
         self.copied_bytes = 0
@@ -96,28 +103,39 @@ class FrameSource:
         if self.paths is None:
             return self._arrays[k]
         if k in self._copies:
+            pv, pf, n, m = self._copies[k]
             try:
-                return np.load(self._copies[k][0]), np.load(self._copies[k][1])
-            except OSError:  # the copy went missing: parse the file again
+                return _load(pv, np.float64, n), _load(pf, np.int32, m)
+            except (OSError, ValueError):  # the copy went missing or short: parse the file again
                 del self._copies[k]
         V, F = read_mesh(self.paths[k])
         self._copy(k, V, F)
         return V, F
 
+    def vertices(self, k: int) -> np.ndarray:
+        """Frame k's V alone (what the steps of a dynamic mesh and the tracking read)."""
+        if self.paths is not None and k in self._copies:
+            pv, _, n, _ = self._copies[k]
+            try:
+                return _load(pv, np.float64, n)
+            except (OSError, ValueError):
+                del self._copies[k]
+        return self.mesh(k)[0]
+
     def _copy(self, k: int, V: np.ndarray, F: np.ndarray) -> None:
         import tempfile
 
-        bytes_ = V.nbytes + F.nbytes + 256  # 128-byte .npy headers
+        bytes_ = V.nbytes + F.nbytes
         if self.copied_bytes + bytes_ > self._budget:
             return
         try:
             if self._folder is None:
                 self._folder = tempfile.TemporaryDirectory(prefix="meshseq-frames-", dir=copy_root())
-            pv = os.path.join(self._folder.name, f"frame_{k}.V.npy")
-            pf = os.path.join(self._folder.name, f"frame_{k}.F.npy")
-            np.save(pv, V)
-            np.save(pf, F)
+            pv = os.path.join(self._folder.name, f"frame_{k}.V.f64")
+            pf = os.path.join(self._folder.name, f"frame_{k}.F.i32")
+            np.ascontiguousarray(V, dtype=np.float64).tofile(pv)
+            np.ascontiguousarray(F, dtype=np.int32).tofile(pf)
         except OSError:  # a full disk: parse this frame again next time
             return
-        self._copies[k] = (pv, pf)
+        self._copies[k] = (pv, pf, len(V), len(F))
         self.copied_bytes += bytes_

@@ -95,11 +95,11 @@ def _dynamic_steps(src: FrameSource, label: str, progress: bool, kept=None):
     """(X, D) of each step of a dynamic mesh between consecutive frames of `kept` (None: every
     frame), reading one frame at a time."""
     frames = _frames(src, kept)
-    V0, _ = src.mesh(0)
+    V0 = src.vertices(0)
     bar = Progress(label, len(frames) - 1, progress)
     prev = V0
     for k in frames[1:]:
-        V, _ = src.mesh(k)
+        V = src.vertices(k)
         if len(V) != len(V0):
             raise _core.MeshError(f"{src.name(k)}: has {len(V)} vertices, frame 0 has {len(V0)} "
                                   "(use matching='cpd' for a sequence whose vertex count changes)")
@@ -134,7 +134,7 @@ def _positions(src: FrameSource, store, n0: int, kept=None):
     wanted = set(_frames(src, kept)[1:])
     if store is None:
         for k in sorted(wanted):
-            yield src.mesh(k)[0]
+            yield src.vertices(k)
         return
     for X, _, _ in _surfaces(src, store, n0, kept):
         yield X

@@ -38,7 +38,7 @@ def choose_stride(src, t_static: float, run: Callable[[int], object], first, dia
     n = len(src)
 
     def frame_at(k: int):
-        return src.mesh(k)[0]
+        return src.vertices(k)
 
     gate = _core.stride_gate(frame_at, n, t_static)
     if not gate["try_strides"]:
