@@ -334,7 +334,11 @@ TriangleMesh read_ply(const std::string& path, const std::string& data) {
       if (nm == "z") iz = static_cast<int>(k);
       if (e.props[k].list && (nm == "vertex_indices" || nm == "vertex_index")) ifc = static_cast<int>(k);
     }
-    if (e.name == "vertex" && (ix < 0 || iy < 0 || iz < 0)) fail(path, "PLY vertex element lacks x, y or z");
+    const bool vertex = e.name == "vertex", face = e.name == "face";
+    if (vertex && (ix < 0 || iy < 0 || iz < 0)) fail(path, "PLY vertex element lacks x, y or z");
+    // Reserve what the header announces (bounded: the body may be shorter than it says).
+    if (vertex) m.V.reserve(m.V.size() + static_cast<std::size_t>(std::min<long long>(e.n, data.size() / 3)));
+    if (face) m.F.reserve(m.F.size() + static_cast<std::size_t>(std::min<long long>(e.n, data.size() / 4)));
     for (long long r = 0; r < e.n; ++r) {
       double c[3] = {0, 0, 0};
       for (std::size_t k = 0; k < e.props.size(); ++k) {
@@ -344,17 +348,17 @@ TriangleMesh read_ply(const std::string& path, const std::string& data) {
           if (cnt < 0 || cnt > 1e6) fail(path, "bad list length in PLY element " + e.name);
           poly.resize(static_cast<std::size_t>(cnt));
           for (auto& i : poly) i = static_cast<long long>(in.get(p.value));
-          if (static_cast<int>(k) == ifc && e.name == "face") add_polygon(path, poly, static_cast<std::size_t>(r), m);
+          if (face && static_cast<int>(k) == ifc) add_polygon(path, poly, static_cast<std::size_t>(r), m);
         } else {
           const double v = in.get(p.value);
-          if (e.name == "vertex") {
+          if (vertex) {
             if (static_cast<int>(k) == ix) c[0] = v;
             if (static_cast<int>(k) == iy) c[1] = v;
             if (static_cast<int>(k) == iz) c[2] = v;
           }
         }
       }
-      if (e.name == "vertex") m.V.emplace_back(c[0], c[1], c[2]);
+      if (vertex) m.V.emplace_back(c[0], c[1], c[2]);
     }
   }
   return m;
