@@ -69,6 +69,16 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
   }
   for (std::size_t k = 0; k < sample_.size(); ++k) {
     const int v = sample_[k];
+    // Reservoir sampling keeps the pool bounded however long the sequence. Where the sample
+    // goes is drawn before it is measured (the same draws, in the same order), so that one the
+    // pool would not keep costs nothing: on a long sequence most of them.
+    ++seen_;
+    std::size_t slot = pool_.size();
+    if (pool_.size() >= cap_) {
+      std::uniform_int_distribution<std::size_t> pick(0, seen_ - 1);
+      slot = pick(rng_);
+      if (slot >= cap_) continue;
+    }
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     const auto nb = adj_.neighbours(v);
     for (int u : nb) mean += D[u];
@@ -93,15 +103,10 @@ void ThresholdEstimator::add_step(const std::vector<Eigen::Vector3d>& X, const s
     for (std::size_t j = 0; j < x.size(); ++j) s.ring_max = std::max(s.ring_max, (m.apply(x[j]) - y[j]).norm());
     s.temporal = registered_ && !previous_.empty() ? (D[v] - previous_[k]).norm() : -1.0;
     s.turned = registered_ && !previous_.empty() ? (D[v] - turn * previous_[k]).norm() : -1.0;
-    // Reservoir sampling keeps the pool bounded however long the sequence.
-    ++seen_;
-    if (pool_.size() < cap_) {
+    if (slot == pool_.size())
       pool_.push_back(s);
-    } else {
-      std::uniform_int_distribution<std::size_t> pick(0, seen_ - 1);
-      const std::size_t j = pick(rng_);
-      if (j < cap_) pool_[j] = s;
-    }
+    else
+      pool_[slot] = s;
   }
   if (registered_) {
     previous_.resize(sample_.size());
