@@ -130,34 +130,33 @@ TriangleMesh read_obj(const std::string& path, const std::string& data) {
 class OffTokens {
  public:
   explicit OffTokens(const std::string& data) : p_(data.c_str()), e_(data.c_str() + data.size()) {}
-  // The next token [b, t), skipping comments; false at the end of the file.
+  // The next token [b, t), after whitespace and comments; false at the end of the file.
   bool next(const char*& b, const char*& t) {
-    while (true) {
-      while (p_ < e_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
-      if (p_ >= e_) return false;
-      b = p_;
-      while (p_ < e_ && !std::isspace(static_cast<unsigned char>(*p_))) ++p_;
-      t = p_;
-      if (*b != '#') return true;
-      skip_line();
-    }
+    if (!skip_blank()) return false;
+    b = p_;
+    while (p_ < e_ && !std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+    t = p_;
+    return true;
   }
   // An integer after whitespace and comments, as a stream's >> reads it (it may end where a
   // token does not: "3/4" reads 3).
-  bool integer(long long& out) {
-    while (true) {
-      while (p_ < e_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
-      if (p_ >= e_ || *p_ != '#') break;
-      skip_line();
-    }
-    return p_ < e_ && parse_number(p_, e_, out);
-  }
+  bool integer(long long& out) { return skip_blank() && parse_number(p_, e_, out); }
   void skip_line() {
     while (p_ < e_ && *p_ != '\n') ++p_;
     if (p_ < e_) ++p_;
   }
 
  private:
+  // Past whitespace and comment lines; false at the end of the file.
+  bool skip_blank() {
+    while (true) {
+      while (p_ < e_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+      if (p_ >= e_) return false;
+      if (*p_ != '#') return true;
+      skip_line();
+    }
+  }
+
   const char* p_;
   const char* e_;
 };

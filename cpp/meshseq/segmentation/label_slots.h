@@ -21,6 +21,7 @@ struct LabelSlots {
   std::vector<int> ids;
   std::vector<int> slot;
 
+  LabelSlots() = default;  // no label
   explicit LabelSlots(const std::vector<int>& labels) : slot(labels.size()) {
     if (labels.empty()) return;
     const auto [lo, hi] = std::minmax_element(labels.begin(), labels.end());

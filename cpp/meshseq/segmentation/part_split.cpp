@@ -34,10 +34,13 @@ void PartSplit::add_pair(const std::vector<Eigen::Vector3d>& A, const std::vecto
 // Every fit from `from` to `to` (both in from's reference): frame 0 -> f, or one step.
 void PartSplit::add(const CentredPoints& from, const std::vector<Eigen::Vector3d>& Xf) {
   if (Xf.size() != from.points.size()) throw std::invalid_argument("PartSplit: one position per frame-0 vertex");
+  // Every vertex's position in from's reference, once for all the fits below.
+  std::vector<Eigen::Vector3d> Y(Xf.size());
+  for (std::size_t v = 0; v < Xf.size(); ++v) Y[v] = from(Xf[v]);
   if (pass_ == 0) {
     const LabelSlots slots(labels_);
     const std::vector<FitSums> S =
-        sums_by_label(slots, [&](std::size_t v) { return from.points[v]; }, [&](std::size_t v) { return from(Xf[v]); });
+        sums_by_label(slots, [&](std::size_t v) { return from.points[v]; }, [&](std::size_t v) { return Y[v]; });
     std::vector<Motion> M(S.size());
     std::map<int, FitSums> by_id;
     for (std::size_t j = 0; j < S.size(); ++j) {
@@ -47,12 +50,9 @@ void PartSplit::add(const CentredPoints& from, const std::vector<Eigen::Vector3d
       by_id.emplace_hint(by_id.end(), id, S[j]);
     }
     for (std::size_t v = 0; v < from.points.size(); ++v)
-      residual_[v] += (M[slots.slot[v]].apply(from.points[v]) - from(Xf[v])).squaredNorm();
+      residual_[v] += (M[slots.slot[v]].apply(from.points[v]) - Y[v]).squaredNorm();
     sums_.push_back(std::move(by_id));
   } else {
-    // Every vertex's position in from's reference, once for all candidates.
-    std::vector<Eigen::Vector3d> Y(Xf.size());
-    for (std::size_t v = 0; v < Xf.size(); ++v) Y[v] = from(Xf[v]);
     // From frame 0 (add_frame), the x half of each side's sums holds for the whole pass: the
     // sides change only between passes.
     const bool same_x = &from == &frame0_;

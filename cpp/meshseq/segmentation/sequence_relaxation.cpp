@@ -13,7 +13,7 @@ SequenceRelaxation::SequenceRelaxation(const Adjacency& adj, std::vector<int> la
                                        std::map<int, ClusterKind> kind_of, const std::vector<Eigen::Vector3d>& X0,
                                        int band, std::size_t min_size)
     : adj_(adj), labels_(std::move(labels)), kind_of_(std::move(kind_of)), frame0_(X0), band_(band),
-      min_size_(min_size), slots_(labels_) {
+      min_size_(min_size) {
   prepare_band();
 }
 
