@@ -102,25 +102,29 @@ class FrameSource:
         """Frame k's (V, F)."""
         if self.paths is None:
             return self._arrays[k]
-        if k in self._copies:
-            pv, pf, n, m = self._copies[k]
-            try:
-                return _load(pv, np.float64, n), _load(pf, np.int32, m)
-            except (OSError, ValueError):  # the copy went missing or short: parse the file again
-                del self._copies[k]
+        copy = self._from_copy(k, faces=True)
+        if copy is not None:
+            return copy
         V, F = read_mesh(self.paths[k])
         self._copy(k, V, F)
         return V, F
 
     def vertices(self, k: int) -> np.ndarray:
         """Frame k's V alone (what the steps of a dynamic mesh and the tracking read)."""
-        if self.paths is not None and k in self._copies:
-            pv, _, n, _ = self._copies[k]
-            try:
-                return _load(pv, np.float64, n)
-            except (OSError, ValueError):
-                del self._copies[k]
-        return self.mesh(k)[0]
+        copy = self._from_copy(k, faces=False) if self.paths is not None else None
+        return copy[0] if copy is not None else self.mesh(k)[0]
+
+    def _from_copy(self, k: int, faces: bool):
+        """(V, F) of frame k from its copy, F None unless `faces`; None when there is no copy. A
+        copy gone missing or short is dropped, so that the file is parsed again."""
+        if k not in self._copies:
+            return None
+        pv, pf, n, m = self._copies[k]
+        try:
+            return _load(pv, np.float64, n), _load(pf, np.int32, m) if faces else None
+        except (OSError, ValueError):
+            del self._copies[k]
+            return None
 
     def _copy(self, k: int, V: np.ndarray, F: np.ndarray) -> None:
         import tempfile
