@@ -279,6 +279,27 @@ def test_a_long_sequence_of_small_noisy_steps_is_segmented_on_longer_steps():
         assert all(m["frame"] in kept for m in c["motions"])
 
 
+def test_the_stride_tries_in_workers_give_what_they_give_one_after_the_other():
+    """tries() runs the segmentations of the strides in forked worker processes: for every k the
+    same labels and document as run in this process, and the try of k = 1 is the one given."""
+    from meshseq.segmentation.stride import tries
+
+    seq = synthetic.articulated_tube(seed=1, frames=17, vertices=800, noise=0.001)
+
+    def run(k):
+        return meshseq.segment(seq.frames, stride=k)
+
+    first = run(1)
+    runs = tries(run, [1, 2, 4], first)
+    assert sorted(runs) == [1, 2, 4] and runs[1] is first
+    for k in (2, 4):
+        alone = run(k)
+        assert runs[k].parameters["stride"] == k
+        assert runs[k].document == alone.document
+        assert all(np.array_equal(a, b) for a, b in zip(runs[k].labels, alone.labels))
+        assert runs[k].frames is first.frames
+
+
 def test_sequences_whose_steps_see_their_motion_keep_every_frame(clean_sequence):
     """The clean tube (every part moves by far more than T_static at a step) and the noisy
     ones of the tests above keep stride 1."""

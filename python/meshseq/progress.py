@@ -6,12 +6,16 @@ import sys
 import time
 
 
+# True in a worker process whose caller draws the bar (segmentation/stride.py's tries).
+QUIET = False
+
+
 class Progress:
     """Progress(label, total, enabled): call step() once per item, close() at the end."""
 
     def __init__(self, label: str, total: int, enabled: bool = True):
         self.label, self.total, self.done = label, max(total, 1), 0
-        self.enabled = enabled and sys.stderr.isatty()
+        self.enabled = enabled and not QUIET and sys.stderr.isatty()
         self.start = time.perf_counter()
         self._draw()
 

@@ -386,11 +386,11 @@ def segment(frames: FramesLike, *, t_static: Optional[float] = None, t_transf: O
         from .stride import choose_registered_stride, choose_stride
 
         if mode == "identity":
-            _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first, diag)
+            _, chosen, how = choose_stride(src, first.parameters["t_static"], run, first, diag, progress)
         else:
             _, chosen, how = choose_registered_stride(
                 len(src), first.parameters["t_transf"], run, first, V0,
-                lambda only: _surfaces(src, store, len(V0), None, only))
+                lambda only: _surfaces(src, store, len(V0), None, only), progress)
         chosen.document["parameters"]["derived"]["stride"] = how
         return remapped(chosen)
     finally:
