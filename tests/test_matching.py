@@ -638,10 +638,11 @@ def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
     """Without --stride, a registered sequence of 9 frames or more is segmented at every stride
     that leaves 4 steps, and the one whose clusters leave the fewest vertices off the frames' own
     surfaces (within 2 x) is kept (SurfaceMisfit): both programs read the same saved matching to
-    the same stride, text and clusters."""
+    the same stride, text and clusters. 17 frames: k = 2 and 4 are tried, side by side (worker
+    processes in Python, threads in C++)."""
     from conftest import write_obj
 
-    seq = synthetic.unconstrained_tube(frames=9, vertices=1000, seed=1)
+    seq = synthetic.unconstrained_tube(frames=17, vertices=1000, seed=1)
     d = tmp_path / "seq"
     d.mkdir()
     paths = []
@@ -652,7 +653,7 @@ def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
     match_sequence(FrameSource(paths), MatchOptions(workers=2), str(m))
     py = meshseq.segment(paths, matching=str(m))
     derived = py.parameters["derived"]["stride"]
-    assert "k = 1: " in derived and "k = 2: " in derived and "k = 4" not in derived
+    assert "k = 1: " in derived and "k = 2: " in derived and "k = 4: " in derived and "k = 8" not in derived
     assert derived.startswith(f"{py.parameters['stride']}: ")
     proc = subprocess.run(["meshseq-segment", *paths, "--matching", str(m), "-o",
                            str(tmp_path / "cpp"), "--quiet"], capture_output=True, text=True)

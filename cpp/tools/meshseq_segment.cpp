@@ -21,11 +21,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -39,6 +41,7 @@
 #include "meshseq/io/sequence_input.h"
 #include "meshseq/output/output_dir.h"
 #include "meshseq/output/palette.h"
+#include "meshseq/parallel.h"
 #include "meshseq/report/json_report.h"
 #include "meshseq/segmentation/segmenter.h"
 #include "meshseq/segmentation/stride.h"
@@ -328,6 +331,31 @@ Run segment_frames(const Options& o, const Options& po, FrameCache& frames, cons
   return run;
 }
 
+// runs[j] = segment_frames at stride ks[j] for j >= 1 (runs[0], k = 1, is done). The tries are
+// independent, so they share the cores (parallel_for, as meshseq's worker processes do), each
+// with its own Segmenter and quiet; the results are those of one try after the other.
+void run_tries(const Options& o, const Options& po, FrameCache& frames, const std::vector<int>& ks,
+               const TriangleMesh& f0, double unit, std::vector<Run>& runs) {
+  const std::size_t n = frames.size(), tries = ks.size() - 1;
+  Options quiet = po;
+  quiet.quiet = true;
+  std::vector<std::exception_ptr> failed(tries);
+  std::mutex shown;
+  std::size_t done = 0;
+  progress(po, "trying strides", 0, tries);
+  parallel_for(tries, [&](std::size_t j) {
+    try {
+      runs[j + 1] = segment_frames(o, quiet, frames, stride_frames(n, ks[j + 1]), f0, unit);
+    } catch (...) {
+      failed[j] = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(shown);
+    progress(po, "trying strides", ++done, tries);
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
 // The kind of every final cluster.
 std::map<int, ClusterKind> final_kinds(const Segmenter& seg) {
   std::map<int, ClusterKind> out;
@@ -381,9 +409,9 @@ int main(int argc, char** argv) {
       if (matched ? ks.size() == 1 : !gate.try_strides) {
         how = stride_without_tries(gate, n).how;
       } else {
-        std::vector<Run> runs;
-        runs.push_back(std::move(chosen));
-        for (std::size_t j = 1; j < ks.size(); ++j) runs.push_back(segment_frames(o, po, frames, stride_frames(n, ks[j]), f0, unit));
+        std::vector<Run> runs(ks.size());
+        runs[0] = std::move(chosen);
+        run_tries(o, po, frames, ks, f0, unit, runs);
         std::vector<std::vector<int>> labels;
         std::vector<std::map<int, ClusterKind>> kinds;
         for (const Run& r : runs) {

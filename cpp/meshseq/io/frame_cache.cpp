@@ -71,6 +71,7 @@ void FrameCache::copy(std::size_t k, const TriangleMesh& m) {
 }
 
 TriangleMesh FrameCache::get(std::size_t k) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (copied_.at(k)) {
     TriangleMesh m;
     std::FILE* f = std::fopen(copy_path(k).c_str(), "rb");

@@ -9,11 +9,13 @@
 // Construction  files: the frame paths in order; budget: bytes the copies may take on disk
 //               (default_copy_budget(): a quarter of the free space where they go).
 // get(k)        the mesh of files[k]: read from its copy, or parsed (and copied if it fits).
-//               Throws MeshError as read_mesh.
+//               Throws MeshError as read_mesh. Safe to call from several threads at once (the
+//               stride's tries share one cache).
 // copied_bytes() what the copies take; folder() where they are (empty before the first).
 #pragma once
 #include <cstddef>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,7 @@ class FrameCache {
   std::filesystem::path dir_;  // empty until the first copy
   std::size_t budget_;
   std::size_t used_ = 0;
+  std::mutex mutex_;  // get() from several threads
   std::filesystem::path copy_path(std::size_t k) const;
   void copy(std::size_t k, const TriangleMesh& m);
 };
