@@ -255,8 +255,8 @@ def test_a_failed_pair_is_registered_again_from_the_motion_before_it(surfaces, m
     real = pair_module.match_pair
     starts = []
 
-    def first_fails(V, F, Vn, Fn, options, start=None):
-        m = real(V, F, Vn, Fn, options, start=start)
+    def first_fails(V, F, Vn, Fn, options, start=None, cpd=None):
+        m = real(V, F, Vn, Fn, options, start=start, cpd=cpd)
         starts.append(start)
         if start is None and np.allclose(V, frames[1][0]):
             m.failed = True  # as if the registration had mirrored a region
@@ -299,8 +299,8 @@ def test_the_pass_from_the_motion_before_replaces_a_slid_pair_and_keeps_a_good_o
     frames = [(A + k * v, FA) for k in range(4)]
     real = sequence_module.match_pair
 
-    def doctored(V, F, Vn, Fn, options, start=None):
-        m = real(V, F, Vn, Fn, options, start=start)
+    def doctored(V, F, Vn, Fn, options, start=None, cpd=None):
+        m = real(V, F, Vn, Fn, options, start=start, cpd=cpd)
         i = int(np.argmin([np.abs(V - f[0]).max() for f in frames]))
         if i == 1 and start is None:
             m.displacement = m.displacement + 0.3 * v
@@ -662,6 +662,29 @@ def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
     assert cpp["parameters"]["stride"] == py.parameters["stride"]
     assert cpp["parameters"]["derived"]["stride"] == derived
     assert cpp["final_clusters"] == py.final_clusters
+
+
+def test_the_smoothed_pass_takes_the_sample_s_cpd(tmp_path, monkeypatch):
+    """A noisy sequence is matched unsmoothed (to read its roughness), then smoothed: the smoothed
+    pass takes CPD's result of the pairs already read instead of registering them again, as the
+    smoothing changes the patches only. Taken or registered again, a pair's displacements and map
+    are the same; over the sequence CPD runs once a pair, and once more a pair the prediction
+    pass registers (pairs 1 .. 4 of 5)."""
+    from meshseq.matching import pair as matching_pair
+
+    noisy = synthetic.unconstrained_tube(frames=6, vertices=600, seed=0, noise=0.001)
+    (V, F), (Vn, Fn) = noisy.frames[1], noisy.frames[2]
+    options = MatchOptions(smoothing=8)
+    m = match_pair(V, F, Vn, Fn, options)
+    again = match_pair(V, F, Vn, Fn, options, cpd=m.cpd)
+    assert np.array_equal(again.displacement, m.displacement) and np.array_equal(again.map, m.map)
+    calls = []
+    real = matching_pair.deformable_cpd
+    monkeypatch.setattr(matching_pair, "deformable_cpd", lambda *a, **k: calls.append(1) or real(*a, **k))
+    store = match_sequence(FrameSource(noisy.frames), MatchOptions(workers=1), str(tmp_path / "m"))
+    assert store.doc["smoothing"]["iterations"] > 0
+    assert not any(p["failed"] for p in store.doc["pairs"])  # so no retry registers again
+    assert len(calls) == 5 + 4
 
 
 def test_the_smoothing_is_decided_on_a_sample_of_the_pairs(tmp_path, monkeypatch):

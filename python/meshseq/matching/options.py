@@ -11,7 +11,8 @@ the registration (scipy's k-d tree and linear algebra take about half a second t
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -88,12 +89,14 @@ class PairMatch:
     they were not fitted so), smoothing (the Taubin iterations the patches fitted through),
     start ("rest", or "predicted" when the registration started from a predicted motion),
     iterations, converged; failed: whether the pair could not be registered (coverage,
-    distortion or flipped over its limit)."""
+    distortion or flipped over its limit); cpd: CPD's result (cpd.CPDResult) the rest was
+    made from, for a pass that matches the pair again with other patches (not saved)."""
 
     map: np.ndarray
     displacement: np.ndarray
     quality: dict
     failed: bool
+    cpd: Any = field(default=None, repr=False, compare=False)
 
 
 class RegistrationWarning(UserWarning):

@@ -76,21 +76,23 @@ def welded(V: np.ndarray, F: np.ndarray):
 
 
 def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
-               start: np.ndarray | None = None) -> PairMatch:
+               start: np.ndarray | None = None, cpd=None) -> PairMatch:
     """Match frame i (V, F) to frame i+1 (Vn, Fn); see the module doc. Points are weighted by
     their surface area, so that the registration does not depend on the sampling density.
     start: (n_i, 3) displacement the registration starts from (None: none; see
     predicted_motion); the displacement returned is still P - V. Vertices at exactly the same
     position (a mesh saved unwelded, or split along its seams) are registered as one (welded):
     each takes its position's map and displacement, and a map lands on the first vertex of its
-    position in frame i+1."""
+    position in frame i+1. cpd: the `cpd` of an earlier match_pair of the same frames from the
+    same start with the same CPD options, which CPD would give again (deterministic): taken
+    instead of registering again. The result's `cpd` is CPD's result."""
     W, FW, rep, first = welded(V, F)
     Wn, FWn, _, first_n = welded(Vn, Fn)
     if rep is None and first_n is None:
-        return _match_pair(V, F, Vn, Fn, options, start)
+        return _match_pair(V, F, Vn, Fn, options, start, cpd)
     if start is not None and rep is not None:
         start = start[first]
-    m = _match_pair(W, FW, Wn, FWn, options, start)
+    m = _match_pair(W, FW, Wn, FWn, options, start, cpd)
     if first_n is not None:
         m.map = first_n[m.map].astype(np.int32)
     if rep is not None:
@@ -99,11 +101,12 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
 
 
 def _match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
-                start: np.ndarray | None = None) -> PairMatch:
+                start: np.ndarray | None = None, cpd=None) -> PairMatch:
     """match_pair of welded frames."""
     moving = V if start is None else V + start
-    reg = deformable_cpd(moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
-                         fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
+    reg = cpd if cpd is not None else deformable_cpd(
+        moving, Vn, y_weights=vertex_areas(V, F), x_weights=vertex_areas(Vn, Fn),
+        fine_iter=FINE_ITER_WITH_PATCHES if options.patch > 0 else FINE_ITER, **options.cpd())
     C = reg.registered
     # One AABB tree over frame i+1 serves the patches and the closest-point projections (none
     # is built for CPD alone projected onto tangent planes).
@@ -155,4 +158,4 @@ def _match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, op
     }
     return PairMatch(map=nearest.astype(np.int32), displacement=P - V, quality=quality,
                      failed=quality["coverage"] > COVERAGE_LIMIT or distortion > DISTORTION_LIMIT
-                     or flipped > FLIP_LIMIT)
+                     or flipped > FLIP_LIMIT, cpd=reg)

@@ -54,10 +54,13 @@ def _load(spec):
 
 
 def _work(task):
-    i, here, there, options = task
+    i, here, there, options, cpd, keep = task
     V, F = _load(here)
     Vn, Fn = _load(there)
-    return i, match_pair(V, F, Vn, Fn, options), len(Vn)
+    m = match_pair(V, F, Vn, Fn, options, cpd=cpd)
+    if not keep:  # CPD's points go back only where a later pass takes them
+        m.cpd = None
+    return i, m, len(Vn)
 
 
 def _work_predicted(task):
@@ -67,7 +70,9 @@ def _work_predicted(task):
     V, F = _load(here)
     start = predicted_motion(V, _load(before)[0], np.load(previous))
     Vn, Fn = _load(there)
-    return i, match_pair(V, F, Vn, Fn, options, start=start), len(Vn)
+    m = match_pair(V, F, Vn, Fn, options, start=start)
+    m.cpd = None  # no later pass takes it
+    return i, m, len(Vn)
 
 
 def single_blas_thread() -> None:
@@ -176,15 +181,25 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
 
 
 def _run(src: FrameSource, options: MatchOptions, store: MatchDir, label: str, progress: bool,
-         pairs: list[int] | None = None) -> None:
-    """The pairs of src (None: every one) matched with options, in parallel, into store."""
+         pairs: list[int] | None = None, cpd: dict | None = None, keep_cpd: bool = False) -> dict:
+    """The pairs of src (None: every one) matched with options, in parallel, into store. cpd:
+    CPD's results of pairs matched before from rest with the same CPD options (pair -> PairMatch.cpd),
+    taken instead of registering them again. Returns those of the pairs matched here when
+    keep_cpd (else {}): at most the pairs asked, so memory grows with them, not with the frames."""
+    kept = {}
+
     def take(i, m, n_next):
         store.doc["vertex_counts"][i] = len(m.map)
         store.doc["vertex_counts"][i + 1] = n_next
+        if keep_cpd:
+            kept[i] = m.cpd
         store.put(i, m)
 
     todo = range(len(src) - 1) if pairs is None else pairs
-    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options) for i in todo], options, label, progress, take)
+    cpd = cpd or {}
+    _pool(_work, [(i, src.spec(i), src.spec(i + 1), options, cpd.get(i), keep_cpd) for i in todo], options, label,
+          progress, take)
+    return kept
 
 
 def predict_pass(src: FrameSource, options: MatchOptions, store: MatchDir, progress: bool = False) -> frozenset:
@@ -227,7 +242,10 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
     derive = options.smoothing < 0
     pairs = len(src) - 1
     sample = spread_pairs(pairs, ROUGHNESS_PAIRS) if derive else None
-    _run(src, replace(options, smoothing=0) if derive else options, store, "matching", progress, sample)
+    # The sample's CPD results (at most ROUGHNESS_PAIRS of them) serve again if it asks for smoothing:
+    # the smoothing changes the patches only.
+    sampled = _run(src, replace(options, smoothing=0) if derive else options, store, "matching", progress, sample,
+                   keep_cpd=derive)
     final = options
     first = {}  # the roughness of the pairs read unsmoothed, kept in matching.json
     if derive:
@@ -241,10 +259,11 @@ def match_sequence(src: FrameSource, options: MatchOptions, out: str, progress: 
                                                 else f"{len(sample)} of the {pairs} pairs, spread evenly")}
         if final.smoothing > 0:
             first = {p["pair"]: p["roughness"] for p in store.doc["pairs"]}
-            _run(src, final, store, "matching (smoothed)", progress)
+            _run(src, final, store, "matching (smoothed)", progress, cpd=sampled)
         elif len(sample) < pairs:
             taken = set(sample)
             _run(src, final, store, "matching", progress, [i for i in range(pairs) if i not in taken])
+        sampled.clear()  # CPD's points are not needed further
     else:
         store.doc["smoothing"] = {"iterations": options.smoothing, "derived": "given"}
     tried = predict_pass(src, final, store, progress) if options.predict else frozenset()
