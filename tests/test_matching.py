@@ -664,6 +664,34 @@ def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
     assert cpp["final_clusters"] == py.final_clusters
 
 
+def _segment_in_a_pool(which: str, workers=None):
+    """meshseq.segment of a small sequence that starts worker processes of its own: the matching of
+    a registered one (`workers` of MatchOptions), or the stride's tries of a long dynamic one of
+    small noisy steps."""
+    if which == "registered":
+        r = meshseq.segment(synthetic.unconstrained_tube(frames=4, vertices=600, seed=0).frames,
+                            match_options=MatchOptions(workers=workers))
+    else:
+        r = meshseq.segment(synthetic.articulated_tube(seed=0, frames=120, vertices=1500, stretch_rate=0.004,
+                                                       angle_step=np.radians(1.2), noise=0.0005).frames)
+    return r.parameters["stride"], r.labels
+
+
+def test_segment_runs_in_a_pool_worker():
+    """In a multiprocessing.Pool's worker (a daemon, which may not start processes) the matching
+    and the stride's tries run in that process instead: the matching as with one worker (the
+    same labels), the tries as in workers (the same labels)."""
+    import multiprocessing as mp
+
+    with mp.get_context("fork").Pool(1) as pool:
+        (r_stride, r_labels), (d_stride, d_labels) = pool.map(_segment_in_a_pool, ["registered", "dynamic"])
+    here_stride, here_labels = _segment_in_a_pool("registered", workers=1)
+    assert r_stride == here_stride and all(np.array_equal(a, b) for a, b in zip(r_labels, here_labels))
+    here_stride, here_labels = _segment_in_a_pool("dynamic")
+    assert d_stride == here_stride > 1  # strides were tried
+    assert all(np.array_equal(a, b) for a, b in zip(d_labels, here_labels))
+
+
 def test_the_smoothed_pass_takes_the_sample_s_cpd(tmp_path, monkeypatch):
     """A noisy sequence is matched unsmoothed (to read its roughness), then smoothed: the smoothed
     pass takes CPD's result of the pairs already read instead of registering them again, as the

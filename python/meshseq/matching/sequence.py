@@ -165,7 +165,8 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     """work(task) for every task, in parallel worker processes; take(*result) in task order."""
     bar = Progress(label, len(tasks), progress)
     n = _workers(options, len(tasks))
-    if n == 1:
+    # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
+    if n == 1 or mp.current_process().daemon:
         for result in map(work, tasks):
             take(*result)
             bar.step()

@@ -54,13 +54,14 @@ def _try(k: int):
 def tries(run: Callable[[int], object], ks: list[int], first, progress: bool = False) -> dict:
     """{k: run(k)} for every k of ks, first for k = 1 (already done). The tries are independent,
     so they run in parallel worker processes (forked, as the matching's: each holds one try's
-    segmentation) when there are two or more and more than one core; the results are the same as
-    one after the other. run(k) must return a Segmentation whose frames are first's."""
+    segmentation) when there are two or more, more than one core and this process may start
+    processes (not a daemon); the results are the same as one after the other. run(k) must return a Segmentation whose frames are first's."""
     global _RUN
     runs = {1: first}
     todo = [k for k in ks if k != 1]
     workers = min(len(todo), os.cpu_count() or 1)
-    if workers <= 1 or "fork" not in mp.get_all_start_methods():
+    # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
+    if workers <= 1 or "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
         runs.update({k: run(k) for k in todo})
         return runs
     bar = _progress.Progress("strides", len(todo), progress)
