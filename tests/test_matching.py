@@ -664,6 +664,19 @@ def test_both_programs_derive_a_registered_sequence_s_stride_alike(tmp_path):
     assert cpp["final_clusters"] == py.final_clusters
 
 
+def test_the_matching_is_the_same_in_workers_and_in_this_process(tmp_path):
+    """A sequence matched by two worker processes and in this process alone (workers=1): the same
+    maps and displacements to the bit, as both register on one BLAS thread (on several, the sums
+    round otherwise), and this process's BLAS threads as they were after."""
+    seq = synthetic.unconstrained_tube(frames=4, vertices=600, seed=0)
+    before = [n for _, n in matching_sequence.blas_threads()]
+    apart = match_sequence(FrameSource(seq.frames), MatchOptions(workers=2), str(tmp_path / "w2"))
+    here = match_sequence(FrameSource(seq.frames), MatchOptions(workers=1), str(tmp_path / "w1"))
+    assert [n for _, n in matching_sequence.blas_threads()] == before
+    for i in range(len(apart)):
+        assert np.array_equal(apart.map(i), here.map(i)) and np.array_equal(apart.displacement(i), here.displacement(i))
+
+
 def _segment_in_a_pool(which: str, workers=None):
     """meshseq.segment of a small sequence that starts worker processes of its own: the matching of
     a registered one (`workers` of MatchOptions), or the stride's tries of a long dynamic one of
@@ -679,13 +692,12 @@ def _segment_in_a_pool(which: str, workers=None):
 
 def test_segment_runs_in_a_pool_worker():
     """In a multiprocessing.Pool's worker (a daemon, which may not start processes) the matching
-    and the stride's tries run in that process instead: the matching as with one worker (the
-    same labels), the tries as in workers (the same labels)."""
+    and the stride's tries run in that process instead, with the labels they give in workers."""
     import multiprocessing as mp
 
     with mp.get_context("fork").Pool(1) as pool:
         (r_stride, r_labels), (d_stride, d_labels) = pool.map(_segment_in_a_pool, ["registered", "dynamic"])
-    here_stride, here_labels = _segment_in_a_pool("registered", workers=1)
+    here_stride, here_labels = _segment_in_a_pool("registered")
     assert r_stride == here_stride and all(np.array_equal(a, b) for a, b in zip(r_labels, here_labels))
     here_stride, here_labels = _segment_in_a_pool("dynamic")
     assert d_stride == here_stride > 1  # strides were tried

@@ -19,6 +19,7 @@ import os
 import shutil
 import warnings
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import replace
 
 import numpy as np
@@ -75,26 +76,61 @@ def _work_predicted(task):
     return i, m, len(Vn)
 
 
-def single_blas_thread() -> None:
-    """Ask every OpenBLAS loaded in this process to use one thread (best effort)."""
+def _openblas_libs() -> list:
+    """Every OpenBLAS loaded in this process (ctypes handles; empty where none can be found)."""
     import ctypes
 
     try:
         with open("/proc/self/maps") as f:
-            libs = {line.split()[-1] for line in f if "openblas" in line.lower() and line.rstrip().endswith(".so")
-                    or ("openblas" in line.lower() and ".so" in line)}
+            paths = {line.split()[-1] for line in f if "openblas" in line.lower() and ".so" in line}
     except OSError:
-        return
-    for path in libs:
+        return []
+    libs = []
+    for path in sorted(paths):
         try:
-            lib = ctypes.CDLL(path)
+            libs.append(ctypes.CDLL(path))
         except OSError:
             continue
-        for name in ("scipy_openblas_set_num_threads64_", "openblas_set_num_threads64_", "openblas_set_num_threads"):
-            fn = getattr(lib, name, None)
-            if fn is not None:
-                fn(1)
+    return libs
+
+
+_BLAS_NAMES = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_threads64_"),
+               ("openblas_set_num_threads64_", "openblas_get_num_threads64_"),
+               ("openblas_set_num_threads", "openblas_get_num_threads"))
+
+
+def blas_threads(n: int | None = None) -> list:
+    """Set every OpenBLAS loaded in this process to n threads (best effort); returns what each
+    had, as `restore` takes it. None: only read them."""
+    before = []
+    for lib in _openblas_libs():
+        for set_name, get_name in _BLAS_NAMES:
+            set_fn, get_fn = getattr(lib, set_name, None), getattr(lib, get_name, None)
+            if set_fn is not None and get_fn is not None:
+                before.append((set_fn, int(get_fn())))
+                if n is not None:
+                    set_fn(n)
                 break
+    return before
+
+
+def single_blas_thread() -> None:
+    """Ask every OpenBLAS loaded in this process to use one thread (best effort)."""
+    blas_threads(1)
+
+
+@contextmanager
+def one_blas_thread():
+    """One BLAS thread within, as in a worker, and the counts as they were after. A pair's
+    registration sums in another order on several BLAS threads, so that the matching would
+    depend on whether it ran in workers (displacements apart by 1e-4 of the diagonal on
+    average, 1 % at worst, on a 5-frame tube); on one thread it is the same to the bit."""
+    before = blas_threads(1)
+    try:
+        yield
+    finally:
+        for set_fn, n in before:
+            set_fn(n)
 
 
 def _worker_init() -> None:
@@ -154,7 +190,8 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir, tried
         i = q["pair"]
         if not q["failed"] or i == 0 or (i in tried and i - 1 not in replaced):
             continue
-        _, m, _ = _work_predicted(_predicted_task(src, store, i, options))
+        with one_blas_thread():  # as the workers: the same results on any number of cores
+            _, m, _ = _work_predicted(_predicted_task(src, store, i, options))
         m.quality["retried"] = True
         if _score({"failed": m.failed, **m.quality}) < _score(q):
             store.put(i, m)
@@ -167,9 +204,10 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     n = _workers(options, len(tasks))
     # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
     if n == 1 or mp.current_process().daemon:
-        for result in map(work, tasks):
-            take(*result)
-            bar.step()
+        with one_blas_thread():  # as the workers: the same results
+            for result in map(work, tasks):
+                take(*result)
+                bar.step()
     else:
         # fork where there is one: spawned (and fork-server) workers would re-run the
         # caller's main script. Each worker then runs one thread (_worker_init).
