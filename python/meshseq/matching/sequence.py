@@ -24,6 +24,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..cores import cores
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
 from .denoise import smoothing_iterations
@@ -143,7 +144,7 @@ def _worker_init() -> None:
 
 
 def _workers(options: MatchOptions, pairs: int) -> int:
-    n = options.workers or os.cpu_count() or 1
+    n = options.workers or cores()
     return max(1, min(n, pairs))
 
 

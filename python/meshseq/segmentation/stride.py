@@ -24,11 +24,11 @@ Both take the tries through tries(), which runs them in parallel worker processe
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Iterable
 
 from .. import _core, progress as _progress
+from ..cores import cores
 
 
 def stride_frames(n: int, k: int) -> list[int]:
@@ -59,7 +59,7 @@ def tries(run: Callable[[int], object], ks: list[int], first, progress: bool = F
     global _RUN
     runs = {1: first}
     todo = [k for k in ks if k != 1]
-    workers = min(len(todo), os.cpu_count() or 1)
+    workers = min(len(todo), cores())
     # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
     if workers <= 1 or "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
         runs.update({k: run(k) for k in todo})
