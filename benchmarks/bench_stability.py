@@ -28,19 +28,19 @@ from meshseq.io.frames import FrameSource
 
 
 def variants(frames: list, draws: int, rng: np.random.Generator):
-    """(name, frames, order): the variants of frames; order maps each variant vertex to the
-    original one (None: the same order)."""
+    """(name, frames, order, scale): the variants of frames; order maps each variant vertex to the
+    original one (None: the same order); scale: of the coordinates against the original's."""
     q = np.linalg.qr(rng.normal(size=(3, 3)))[0]
     R = q * np.sign(np.linalg.det(q))
-    yield "rotated", [(V @ R.T, F) for V, F in frames], None
-    yield "translated by 10 diagonals", [(V + 10.0 * np.ptp(frames[0][0], axis=0), F) for V, F in frames], None
-    yield "scaled by 1000", [(V * 1000.0, F) for V, F in frames], None
+    yield "rotated", [(V @ R.T, F) for V, F in frames], None, 1.0
+    yield "translated by 10 diagonals", [(V + 10.0 * np.ptp(frames[0][0], axis=0), F) for V, F in frames], None, 1.0
+    yield "scaled by 1000", [(V * 1000.0, F) for V, F in frames], None, 1000.0
     perm = rng.permutation(len(frames[0][0]))
     inverse = np.argsort(perm)
-    yield "vertices reordered", [(V[perm], inverse[F]) for V, F in frames], perm
+    yield "vertices reordered", [(V[perm], inverse[F]) for V, F in frames], perm, 1.0
     for d in range(draws):
         yield f"perturbed 1e-14 ({d + 1})", [(V * (1.0 + 1e-14 * rng.standard_normal(V.shape)), F)
-                                            for V, F in frames], None
+                                            for V, F in frames], None, 1.0
 
 
 def report(name: str, frames: list, draws: int, seed: int) -> list[float]:
@@ -48,12 +48,11 @@ def report(name: str, frames: list, draws: int, seed: int) -> list[float]:
     ts = base.parameters["t_static"]
     print(f"{name}: {len(base.final_clusters)} clusters, t_static {ts:.4g}")
     aris = []
-    for label, fr, order in variants(frames, draws, np.random.default_rng(seed)):
+    for label, fr, order, scale in variants(frames, draws, np.random.default_rng(seed)):
         t = time.perf_counter()
         r = meshseq.segment(fr)
         labels = r.labels[0] if order is None else r.labels[0][np.argsort(order)]
         ari = meshseq.adjusted_rand_index(labels, base.labels[0])
-        scale = 1000.0 if "scaled" in label else 1.0
         aris.append(ari)
         print(f"    {label:<28} {len(r.final_clusters):3d} clusters, ARI {ari:.4f}, "
               f"t_static x {r.parameters['t_static'] / scale / ts:.4f}, {time.perf_counter() - t:.1f} s")

@@ -677,13 +677,11 @@ def test_the_matching_is_the_same_in_workers_and_in_this_process(tmp_path):
         assert np.array_equal(apart.map(i), here.map(i)) and np.array_equal(apart.displacement(i), here.displacement(i))
 
 
-def _segment_in_a_pool(which: str, workers=None):
+def _segment_in_a_pool(which: str):
     """meshseq.segment of a small sequence that starts worker processes of its own: the matching of
-    a registered one (`workers` of MatchOptions), or the stride's tries of a long dynamic one of
-    small noisy steps."""
+    a registered one, or the stride's tries of a long dynamic one of small noisy steps."""
     if which == "registered":
-        r = meshseq.segment(synthetic.unconstrained_tube(frames=4, vertices=600, seed=0).frames,
-                            match_options=MatchOptions(workers=workers))
+        r = meshseq.segment(synthetic.unconstrained_tube(frames=4, vertices=600, seed=0).frames)
     else:
         r = meshseq.segment(synthetic.articulated_tube(seed=0, frames=120, vertices=1500, stretch_rate=0.004,
                                                        angle_step=np.radians(1.2), noise=0.0005).frames)

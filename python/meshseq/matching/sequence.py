@@ -24,7 +24,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..cores import cores
+from ..cores import cores, may_start_processes
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
 from .denoise import smoothing_iterations
@@ -101,8 +101,8 @@ _BLAS_NAMES = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_thr
 
 
 def blas_threads(n: int | None = None) -> list:
-    """Set every OpenBLAS loaded in this process to n threads (best effort); returns what each
-    had, as `restore` takes it. None: only read them."""
+    """Set every OpenBLAS loaded in this process to n threads (best effort); returns, for each,
+    its setter and the count it had (what one_blas_thread puts back). None: only read them."""
     before = []
     for lib in _openblas_libs():
         for set_name, get_name in _BLAS_NAMES:
@@ -203,8 +203,7 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     """work(task) for every task, in parallel worker processes; take(*result) in task order."""
     bar = Progress(label, len(tasks), progress)
     n = _workers(options, len(tasks))
-    # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
-    if n == 1 or mp.current_process().daemon:
+    if n == 1 or not may_start_processes():
         with one_blas_thread():  # as the workers: the same results
             for result in map(work, tasks):
                 take(*result)

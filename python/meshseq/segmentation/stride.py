@@ -28,7 +28,7 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Iterable
 
 from .. import _core, progress as _progress
-from ..cores import cores
+from ..cores import cores, may_start_processes
 
 
 def stride_frames(n: int, k: int) -> list[int]:
@@ -60,8 +60,7 @@ def tries(run: Callable[[int], object], ks: list[int], first, progress: bool = F
     runs = {1: first}
     todo = [k for k in ks if k != 1]
     workers = min(len(todo), cores())
-    # A daemonic process (a multiprocessing.Pool's worker) may not start processes of its own.
-    if workers <= 1 or "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
+    if workers <= 1 or "fork" not in mp.get_all_start_methods() or not may_start_processes():
         runs.update({k: run(k) for k in todo})
         return runs
     bar = _progress.Progress("strides", len(todo), progress)
