@@ -304,6 +304,43 @@ TEST_CASE("A cluster dated earlier over the sequence moves its record, event and
   CHECK((motions[0].motion.b - Eigen::Vector3d(0, 0, 1)).norm() < 1e-9);
 }
 
+TEST_CASE("A piece cut over the sequence and dated earlier moves with its parent's kind at every step",
+          "[segmenter]") {
+  // The strip of translate_then_part; the whole-sequence stage cuts the columns x < 10 from the
+  // near cluster, dated from step 1, and SequenceDates moves that to step 0. The piece has no
+  // steps of its own: the refit fits it at both steps (it used to get a motion at step 0 only
+  // and stand still at step 1, which the re-posing counted as error).
+  const TriangleMesh m = strip(40, 2);
+  Segmenter seg(m, average_params());
+  translate_then_part(seg, m, [](double x) { return x >= 36.0; });
+  const int near = seg.labels()[0];
+  Split s;
+  s.parent = near;
+  s.piece = static_cast<int>(seg.clusters().size());
+  s.first_frame = 1;
+  std::vector<int> labels = seg.labels();
+  for (std::size_t v = 0; v < labels.size(); ++v)
+    if (m.V[v].x() < 10.0) labels[v] = s.piece;
+  seg.apply_split(labels, s);
+  seg.apply_dates({DateChange{s.piece, 1, 0, 3.0}});
+  CHECK(seg.clusters()[s.piece].first_frame == 0);
+  seg.begin_refit();
+  std::vector<Eigen::Vector3d> X = m.V;
+  for (int step = 0; step < 2; ++step) {
+    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
+    if (step == 1)
+      for (std::size_t v = 0; v < X.size(); ++v)
+        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
+    seg.refit_step(X, D);
+    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
+  }
+  const auto& motions = seg.clusters()[s.piece].motions;
+  REQUIRE(motions.size() == 2);
+  CHECK(motions[1].frame == 1);
+  CHECK((motions[1].motion.b - Eigen::Vector3d(0, 0, 1)).norm() < 1e-9);
+  CHECK(seg.reconstruction_rmse() < 1e-9);
+}
+
 TEST_CASE("A cluster dated later over the sequence takes the neighbour it moved with as its parent", "[segmenter]") {
   // The far columns, cut at step 1, dated from step 2 (as SequenceDates::ends would, had they
   // moved with the rest until then): the record, its parent and its creation event say so, and

@@ -537,7 +537,9 @@ void Segmenter::apply_dates(const std::vector<DateChange>& d) {
       r.parent = c.parent;
       r.motions.erase(std::remove_if(r.motions.begin(), r.motions.end(), [&](const StepMotion& m) { return m.frame < c.to; }),
                       r.motions.end());
-    } else if (r.kind != ClusterKind::static_) {
+    } else if (r.kind != ClusterKind::static_ && !r.motions.empty()) {
+      // A piece the whole-sequence stage cut records no steps of its own (the refit takes its
+      // parent's kinds at every step, kind_at): it gains none here either.
       std::vector<StepMotion> gained;
       for (int f = c.to; f < r.first_frame; ++f) gained.push_back(StepMotion{f, r.kind, Motion{}});
       r.motions.insert(r.motions.begin(), gained.begin(), gained.end());
