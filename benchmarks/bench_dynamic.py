@@ -10,7 +10,7 @@ horse frames with one bone per vertex, at 20 bones and at our cluster count, in 
 Everything runs on one core (the core is single-threaded; Dem Bones gets OMP_NUM_THREADS=1).
 --regions prints, instead, how rigidly the horse's head, neck and torso move together: the
 RMS residual of each region under each region's rigid fit from frame 0 to every frame
-(docs/method.md, "Parts the steps did not see": why the defaults leave no neck).
+(docs/method.md, "Parts the steps did not see": why no threshold cuts the neck alone).
 """
 
 from __future__ import annotations

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <set>
 
 #include "meshes.h"
 #include "meshseq/segmentation/part_split.h"
@@ -235,4 +236,80 @@ TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is m
     const double x = m.V[v].x();
     CHECK(s.labels()[v] == (x <= 5 ? 0 : x >= 8 ? far : near));
   }
+}
+
+TEST_CASE("A piece the noise pays for may be smaller than min_size when a relaxation sizes it", "[split]") {
+  // Two clusters: x <= 3 and x > 3 (27 vertices); the end x >= 10 (9 vertices) turns about the
+  // line x = 9.5, everything translates; noise of sigma 0.002. With min_size 12 the turning end
+  // is too small to be cut unless a relaxation follows, which places its boundary over the
+  // sequence and dissolves it if it stays under min_size (the part is larger than the core the
+  // search finds: the vertices either side explains as well go to the rest).
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 3 ? 0 : 1;
+  const double sigma = 0.002;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, sigma);
+  std::vector<std::vector<Eigen::Vector3d>> frames;
+  for (int f = 1; f <= 6; ++f) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> X = m.V;
+    for (auto& x : X) {
+      if (x.x() >= 10.0) {
+        const Eigen::Vector3d c(9.5, x.y(), 0);
+        x = R * (x - c) + c;
+      }
+      x.z() += 0.1 * f;
+      x += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    }
+    frames.push_back(X);
+  }
+  auto run = [&](bool sized) {
+    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 12,
+                0.05, 10, 3.0 * sigma * sigma);
+    s.sized_by_relaxation(sized);
+    bool more = true;
+    for (int pass = 0; more && pass < 20; ++pass) {
+      for (const auto& X : frames) s.add_frame(X);
+      more = s.end_pass();
+    }
+    return s;
+  };
+  CHECK_FALSE(run(false).split());
+  const PartSplit s = run(true);
+  REQUIRE(s.split());
+  CHECK(s.split()->within_noise);
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(s.labels()[v] == (x <= 3 ? 0 : x >= 10 ? s.split()->piece : 1));
+  }
+}
+
+TEST_CASE("The yardstick leaves out the boundaries of the clusters it is told to", "[split]") {
+  // The strip of frames_of in three clusters: x <= 2 and 2 < x <= 4 move alike (their merge
+  // costs nothing: the yardstick is 0), x > 4 holds the turning end. Told to leave the middle
+  // cluster's boundaries out (a piece the noise paid for), no pair is left to price, and no
+  // split is made by the yardstick.
+  const TriangleMesh m = test::grid(14, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 2 ? 0 : m.V[v].x() <= 4 ? 1 : 2;
+  const auto frames = frames_of(m);
+  auto run = [&](std::set<int> left_out) {
+    PartSplit s(Adjacency(m.V.size(), m.F), labels,
+                {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, m.V, 3, 3, 0.05);
+    s.leave_out_of_yardstick(std::move(left_out));
+    bool more = true;
+    for (int pass = 0; more && pass < 20; ++pass) {
+      for (const auto& X : frames) s.add_frame(X);
+      more = s.end_pass();
+    }
+    return s;
+  };
+  const PartSplit priced = run({});
+  REQUIRE(priced.split());
+  CHECK(priced.split()->parent == 2);
+  CHECK(priced.split()->weakest[0] == 0);
+  CHECK(priced.split()->weakest[1] == 1);
+  CHECK(priced.split()->loss < 1e-12);
+  CHECK_FALSE(run({1}).split());
 }

@@ -280,13 +280,13 @@ bool PartSplit::end_pass() {
 int PartSplit::frames_apart() const { return steps_ ? kStepsApart : 1; }
 
 // The gain of a candidate's best sides, or -infinity when they do not qualify: every side of
-// min_size, and the piece's motion apart from the others' by more than the tolerance at some
+// min_size (the piece of any size with any_piece_size), and the piece's motion apart from the others' by more than the tolerance at some
 // frame, or at kStepsApart steps (below it the split fits noise, or one pair's error, and the
 // steps were right not to cut).
-double PartSplit::gain_of(const Candidate& c) const {
+double PartSplit::gain_of(const Candidate& c, bool any_piece_size) const {
   if (c.best.empty()) return -std::numeric_limits<double>::infinity();
   for (int j = 0; j < c.sides(); ++j)
-    if (static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
+    if (!(any_piece_size && j == 1) && static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
       return -std::numeric_limits<double>::infinity();
   const auto apart = std::count_if(c.best_diff.begin(), c.best_diff.end(), [&](double x) { return x > t_transf_; });
   if (apart < frames_apart()) return -std::numeric_limits<double>::infinity();
@@ -327,10 +327,12 @@ std::set<std::pair<int, int>> PartSplit::adjacent_moving_pairs() const {
   return pairs;
 }
 
-// The cheapest of those merges, from the sums of pass 0.
+// The cheapest of those merges, from the sums of pass 0, leaving out the boundaries of pieces
+// the noise paid for.
 void PartSplit::price_merges(const std::set<std::pair<int, int>>& pairs) {
   loss_ = std::numeric_limits<double>::infinity();
   for (const auto& [a, b] : pairs) {
+    if (unpriced_.count(a) || unpriced_.count(b)) continue;
     const ClusterKind kind = kind_of_.at(a);
     double l = 0.0;
     for (const auto& S : sums_) {
@@ -361,7 +363,7 @@ void PartSplit::decide() {
     best = nullptr;
     gain = 0.0;
     for (const auto& c : candidates_) {
-      const double g = gain_of(c);
+      const double g = gain_of(c, sized_by_relaxation_);
       if (g > gain && rigid_within_noise(c)) {
         gain = g;
         best = &c;

@@ -12,7 +12,14 @@
 // clusters that are not rigid up to the noise into sides that are: their error above
 // kNoiseMargin x the noise's and its sides' within it (the noise's error, summed over tens of
 // thousands of points and frames, is within a few % of its mean; the rest of the margin is for
-// the boundary vertices the passes have not placed yet).
+// the boundary vertices the passes have not placed yet). Such a piece is the core of a part
+// that moves rigidly up to the noise: the vertices that either side explains as well go to the
+// other side (reassign), so the part is larger than its core. When a boundary relaxation
+// follows (sized_by_relaxation), it places the piece's boundary over the sequence and dissolves
+// the piece if it still has fewer than min_size vertices: the min_cluster rule is applied to the
+// part, not to its core. Boundaries such pieces drew are left out of the yardstick
+// (leave_out_of_yardstick): the noise paid for them, and a neck that moves nearly with the head
+// would otherwise price every later split against the little that neck and head differ by.
 //
 // Gain and loss are in the reconstruction figure itself: the sum over frames 1 .. N-1 and
 // vertices of |M_c(f)(x0) - x_f|^2, with M_c(f) the motion of c's kind (identity, rigid or
@@ -75,6 +82,11 @@ class PartSplit {
   void add_pair(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B);
   bool end_pass();
   const std::optional<Split>& split() const { return split_; }
+  // Before the first pass: whether a piece paid by the noise may have fewer than min_size
+  // vertices (a relaxation follows that sizes it), and the clusters whose boundaries the
+  // yardstick leaves out (pieces the noise paid for).
+  void sized_by_relaxation(bool on) { sized_by_relaxation_ = on; }
+  void leave_out_of_yardstick(std::set<int> ids) { unpriced_ = std::move(ids); }
   const std::vector<int>& labels() const { return labels_; }
 
  private:
@@ -96,7 +108,7 @@ class PartSplit {
   std::set<std::pair<int, int>> adjacent_moving_pairs() const;
   void start_candidates(const std::set<std::pair<int, int>>& pairs);
   bool reassign(Candidate& c);
-  double gain_of(const Candidate& c) const;
+  double gain_of(const Candidate& c, bool any_piece_size = false) const;
   double upper_bound(const Candidate& c) const;
   bool rigid_within_noise(const Candidate& c) const;
   bool could_never_pay(const Candidate& c) const;
@@ -127,6 +139,8 @@ class PartSplit {
   double loss_ = 0.0;                 // the cheapest merge's loss (pass 0) ...
   std::pair<int, int> merge_{-1, -1};  // ... and its pair
   std::optional<Split> split_;
+  bool sized_by_relaxation_ = false;
+  std::set<int> unpriced_;
 };
 
 }  // namespace meshseq

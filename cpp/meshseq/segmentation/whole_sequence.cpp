@@ -259,9 +259,12 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
   const auto labels0 = seg.labels();
   const std::size_t clusters = std::set<int>(labels0.begin(), labels0.end()).size();
   const std::size_t cap = p.splits < 0 ? clusters : static_cast<std::size_t>(p.splits);
+  std::set<int> noise_pieces;  // the ids that hold the pieces the noise paid for
   for (std::size_t tries = 0; tries < cap; ++tries) {  // undone splits count: the bound of the search
     PartSplit search(seg.adjacency(), seg.labels(), kinds_of(seg), X0, static_cast<int>(seg.clusters().size()),
                     min_size, p.t_transf, 10, registered ? 0.0 : 6.0 * point_noise * point_noise);
+    search.leave_out_of_yardstick(noise_pieces);
+    search.sized_by_relaxation(p.relax_rounds > 0);
     bool more = true;
     while (more) {
       motions_pass(search);
@@ -270,11 +273,13 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     }
     if (!search.split()) break;
     std::vector<int> labels = search.labels();
+    bool traded = false;
     if (seg.clusters()[search.split()->parent].kind == ClusterKind::rigid &&
         piece_goes_on(labels, *search.split(), steps)) {
       // The piece continues the cluster: the two sides trade labels (the record of the piece,
       // dated at the split's first step, is the side whose motion changed there).
       trade_labels(labels, search.split()->piece, search.split()->parent);
+      traded = true;
     }
     const std::vector<int> before = seg.labels();
     seg.apply_split(labels, *search.split());
@@ -286,6 +291,7 @@ std::vector<Split> finish_over_sequence(Segmenter& seg, const std::vector<Eigen:
     const auto holds = [&](int id) { return std::find(after.begin(), after.end(), id) != after.end(); };
     if (holds(search.split()->piece) && holds(search.split()->parent)) {
       splits.push_back(*search.split());
+      if (splits.back().within_noise) noise_pieces.insert(traded ? splits.back().parent : splits.back().piece);
     } else {
       seg.mark_split_undone();
       if (after == before) break;
