@@ -86,6 +86,12 @@ if(MESHSEQ_BUILD_TESTS)
   target_precompile_headers(meshseq_cpp_tests PRIVATE ${MESHSEQ_HEAVY_HEADERS} <catch2/catch.hpp>)
   set_source_files_properties(tests/cpp/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   catch_discover_tests(meshseq_cpp_tests)
+  # The worker threads follow the CPU affinity (taskset, a container's cpuset), not the machine.
+  find_program(MESHSEQ_TASKSET taskset)
+  if(MESHSEQ_TASKSET)
+    add_test(NAME usable_cores_follow_the_affinity
+             COMMAND ${MESHSEQ_TASKSET} -c 0 $<TARGET_FILE:meshseq_cpp_tests> "[.affinity]")
+  endif()
   add_test(NAME meshseq_segment_cli
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:meshseq-segment> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/cli_test.cmake)

@@ -1,5 +1,7 @@
 #include "meshseq/matching/projection.h"
 
+#include "meshseq/parallel.h"
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -120,7 +122,7 @@ ClosestPoints SurfaceQueries::closest(const std::vector<Eigen::Vector3d>& Q, con
       out.normals[k] = impl_->normals[static_cast<std::size_t>(out.faces[k])];
     }
   };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads == 0) threads = usable_cores();
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, Q.size() / 1024 + 1));
   std::vector<std::thread> pool;
   const std::size_t chunk = (Q.size() + threads - 1) / threads;

@@ -11,9 +11,9 @@
 //   of the triangle face[k] that P[k] lies on (zero for a degenerate triangle). hints, when
 //   not empty, gives for every query a triangle near its answer (the answer of a previous,
 //   nearby query), which the search starts from. The queries are shared among `threads`
-//   threads (0: one a core). For ICP, which needs the point and the plane it lies in and
-//   asks again from nearby points at every iteration. On a mesh without triangles every query
-//   answers itself, with a zero normal and face -1.
+//   threads (0: one a core it may run on, usable_cores()). For ICP, which needs the point
+//   and the plane it lies in and asks again from nearby points at every iteration. On a mesh
+//   without triangles every query answers itself, with a zero normal and face -1.
 //   phong(P, faces) -> points: P[k], a point on triangle faces[k] (a closest() answer), moved
 //   onto the Phong tessellation of the mesh (Boubekeur & Alexa, SIGGRAPH Asia 2008):
 //   sum_i b_i pi_i(P[k]), b the barycentric coordinates of P[k] in its triangle and pi_i the
