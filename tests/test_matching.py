@@ -677,6 +677,19 @@ def test_the_matching_is_the_same_in_workers_and_in_this_process(tmp_path):
         assert np.array_equal(apart.map(i), here.map(i)) and np.array_equal(apart.displacement(i), here.displacement(i))
 
 
+def test_a_pair_matched_alone_is_the_pair_of_the_sequence(tmp_path):
+    """match_pair called alone (the API, the pair benchmark) gives the first pair of a sequence
+    matched by worker processes to the bit: both register on one BLAS thread, and this
+    process's BLAS threads are as they were after."""
+    seq = synthetic.unconstrained_tube(frames=3, vertices=600, seed=0)
+    store = match_sequence(FrameSource(seq.frames), MatchOptions(workers=2), str(tmp_path / "m"))
+    before = [n for _, n in matching_sequence.blas_threads()]
+    (V, F), (Vn, Fn) = seq.frames[0], seq.frames[1]
+    alone = match_pair(V, F, Vn, Fn, MatchOptions())
+    assert [n for _, n in matching_sequence.blas_threads()] == before
+    assert np.array_equal(alone.map, store.map(0)) and np.array_equal(alone.displacement, store.displacement(0))
+
+
 def _segment_in_a_pool(which: str):
     """meshseq.segment of a small sequence that starts worker processes of its own: the matching of
     a registered one, or the stride's tries of a long dynamic one of small noisy steps."""

@@ -12,6 +12,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .. import _core
+from .blas import one_blas_thread
 from .cpd import FINE_ITER, deformable_cpd, vertex_areas
 from .denoise import roughness, smoothing_iterations, taubin
 # What a pair is asked and gives, defined apart (options.py) and named here too.
@@ -85,7 +86,15 @@ def match_pair(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, opt
     each takes its position's map and displacement, and a map lands on the first vertex of its
     position in frame i+1. cpd: the `cpd` of an earlier match_pair of the same frames from the
     same start with the same CPD options, which CPD would give again (deterministic): taken
-    instead of registering again. The result's `cpd` is CPD's result."""
+    instead of registering again. The result's `cpd` is CPD's result. Registers on one BLAS
+    thread (blas.py): alone or in a sequence's worker, the same pair gives the same result."""
+    with one_blas_thread():
+        return _match_welded(V, F, Vn, Fn, options, start, cpd)
+
+
+def _match_welded(V: np.ndarray, F: np.ndarray, Vn: np.ndarray, Fn: np.ndarray, options: MatchOptions,
+                  start: np.ndarray | None, cpd) -> PairMatch:
+    """match_pair: the frames welded, each vertex taking its position's match."""
     W, FW, rep, first = welded(V, F)
     Wn, FWn, _, first_n = welded(Vn, Fn)
     if rep is None and first_n is None:

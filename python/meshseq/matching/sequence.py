@@ -19,7 +19,6 @@ import os
 import shutil
 import warnings
 from concurrent.futures import ProcessPoolExecutor
-from contextlib import contextmanager
 from dataclasses import replace
 
 import numpy as np
@@ -27,6 +26,7 @@ import numpy as np
 from ..cores import cores, may_start_processes
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
+from .blas import blas_threads, one_blas_thread, single_blas_thread  # noqa: F401
 from .denoise import smoothing_iterations
 from .options import RegistrationWarning  # noqa: F401  (warned here, defined apart)
 from .pair import MatchOptions, match_pair, predicted_motion
@@ -75,63 +75,6 @@ def _work_predicted(task):
     m = match_pair(V, F, Vn, Fn, options, start=start)
     m.cpd = None  # no later pass takes it
     return i, m, len(Vn)
-
-
-def _openblas_libs() -> list:
-    """Every OpenBLAS loaded in this process (ctypes handles; empty where none can be found)."""
-    import ctypes
-
-    try:
-        with open("/proc/self/maps") as f:
-            paths = {line.split()[-1] for line in f if "openblas" in line.lower() and ".so" in line}
-    except OSError:
-        return []
-    libs = []
-    for path in sorted(paths):
-        try:
-            libs.append(ctypes.CDLL(path))
-        except OSError:
-            continue
-    return libs
-
-
-_BLAS_NAMES = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_threads64_"),
-               ("openblas_set_num_threads64_", "openblas_get_num_threads64_"),
-               ("openblas_set_num_threads", "openblas_get_num_threads"))
-
-
-def blas_threads(n: int | None = None) -> list:
-    """Set every OpenBLAS loaded in this process to n threads (best effort); returns, for each,
-    its setter and the count it had (what one_blas_thread puts back). None: only read them."""
-    before = []
-    for lib in _openblas_libs():
-        for set_name, get_name in _BLAS_NAMES:
-            set_fn, get_fn = getattr(lib, set_name, None), getattr(lib, get_name, None)
-            if set_fn is not None and get_fn is not None:
-                before.append((set_fn, int(get_fn())))
-                if n is not None:
-                    set_fn(n)
-                break
-    return before
-
-
-def single_blas_thread() -> None:
-    """Ask every OpenBLAS loaded in this process to use one thread (best effort)."""
-    blas_threads(1)
-
-
-@contextmanager
-def one_blas_thread():
-    """One BLAS thread within, as in a worker, and the counts as they were after. A pair's
-    registration sums in another order on several BLAS threads, so that the matching would
-    depend on whether it ran in workers (displacements apart by 1e-4 of the diagonal on
-    average, 1 % at worst, on a 5-frame tube); on one thread it is the same to the bit."""
-    before = blas_threads(1)
-    try:
-        yield
-    finally:
-        for set_fn, n in before:
-            set_fn(n)
 
 
 def _worker_init() -> None:
