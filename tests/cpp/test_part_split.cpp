@@ -313,3 +313,38 @@ TEST_CASE("The yardstick leaves out the boundaries of the clusters it is told to
   CHECK(priced.split()->loss < 1e-12);
   CHECK_FALSE(run({1}).split());
 }
+
+TEST_CASE("A piece the noise pays for must be apart by more than the noise, not by t_transf", "[split]") {
+  // The strip of the noise test above (the end x >= 8 turns 0.05 f rad, noise sigma 0.002),
+  // searched with a t_transf of 10, far above any motion of it (a step's tolerance of a
+  // sequence whose steps are long): the noise still pays for the cut at the joint, which is
+  // apart by more than the noise leaves one point; the yardstick alone asks t_transf, and
+  // refuses.
+  const TriangleMesh m = test::grid(12, 2);
+  std::vector<int> labels(m.V.size());
+  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 5 ? 0 : 1;
+  const double sigma = 0.002;
+  const auto frames = frames_of(m, 6, 0.05, sigma);
+  auto run = [&](double noise_per_pair) {
+    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 3,
+                10.0, 10, noise_per_pair);
+    bool more = true;
+    for (int pass = 0; more && pass < 20; ++pass) {
+      for (const auto& X : frames) s.add_frame(X);
+      more = s.end_pass();
+    }
+    return s;
+  };
+  CHECK_FALSE(run(0.0).split());
+  const PartSplit s = run(3.0 * sigma * sigma);
+  REQUIRE(s.split());
+  CHECK(s.split()->within_noise);
+  CHECK(s.split()->first_frame == 0);  // apart from the first frame on
+  const int far = s.labels()[m.V.size() - 1];
+  const int near = s.labels()[6 * 3];
+  CHECK(far != near);
+  for (std::size_t v = 0; v < m.V.size(); ++v) {
+    const double x = m.V[v].x();
+    CHECK(s.labels()[v] == (x <= 5 ? 0 : x >= 8 ? far : near));
+  }
+}

@@ -276,19 +276,32 @@ bool PartSplit::end_pass() {
   return more;
 }
 
+// How far apart the piece's motion must be from its sides' (RMS over the piece): t_transf (the
+// per-step tolerance, over the sequence); for a piece the noise pays for, the RMS residual one
+// point keeps under the noise alone. The noise rule has already found its sides rigid up to the
+// noise and their union not; t_transf scales with a step's motion, and would ask of the motion
+// since frame 0 more the faster the frame rate falls (the horse at every second frame: the upper
+// neck 0.96 x t_transf apart at most, 2.0 x at every frame).
+double PartSplit::apart_level(bool noise_paid) const {
+  return noise_paid ? std::sqrt(noise_per_pair_) : t_transf_;
+}
+
 // How many frames (steps) must see the piece apart: one since frame 0, kStepsApart step by step.
 int PartSplit::frames_apart() const { return steps_ ? kStepsApart : 1; }
 
 // The gain of a candidate's best sides, or -infinity when they do not qualify: every side of
-// min_size (the piece of any size with any_piece_size), and the piece's motion apart from the others' by more than the tolerance at some
-// frame, or at kStepsApart steps (below it the split fits noise, or one pair's error, and the
-// steps were right not to cut).
-double PartSplit::gain_of(const Candidate& c, bool any_piece_size) const {
+// min_size (for a piece the noise pays for, noise_paid, of any size when a relaxation sizes it),
+// and the piece's motion apart from the others' by more than apart_level at some frame, or at
+// kStepsApart steps (below it the split fits noise, or one pair's error, and the steps were
+// right not to cut).
+double PartSplit::gain_of(const Candidate& c, bool noise_paid) const {
+  const bool any_piece_size = noise_paid && sized_by_relaxation_;
   if (c.best.empty()) return -std::numeric_limits<double>::infinity();
   for (int j = 0; j < c.sides(); ++j)
     if (!(any_piece_size && j == 1) && static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
       return -std::numeric_limits<double>::infinity();
-  const auto apart = std::count_if(c.best_diff.begin(), c.best_diff.end(), [&](double x) { return x > t_transf_; });
+  const double level = apart_level(noise_paid);
+  const auto apart = std::count_if(c.best_diff.begin(), c.best_diff.end(), [&](double x) { return x > level; });
   if (apart < frames_apart()) return -std::numeric_limits<double>::infinity();
   return upper_bound(c) - c.split_sse;
 }
@@ -363,7 +376,7 @@ void PartSplit::decide() {
     best = nullptr;
     gain = 0.0;
     for (const auto& c : candidates_) {
-      const double g = gain_of(c, sized_by_relaxation_);
+      const double g = gain_of(c, true);
       if (g > gain && rigid_within_noise(c)) {
         gain = g;
         best = &c;
@@ -394,7 +407,7 @@ void PartSplit::decide() {
   s.loss = loss;
   // diff[f] is frame f + 1: the step f made the difference.
   s.first_frame = static_cast<int>(std::find_if(best->diff.begin(), best->diff.end(),
-                                                [&](double x) { return x > t_transf_; }) -
+                                                [&](double x) { return x > apart_level(within_noise); }) -
                                    best->diff.begin());
   for (std::size_t k = 0; k < best->members.size(); ++k) {
     const int side = best->side[k];

@@ -17,7 +17,10 @@
 // other side (reassign), so the part is larger than its core. When a boundary relaxation
 // follows (sized_by_relaxation), it places the piece's boundary over the sequence and dissolves
 // the piece if it still has fewer than min_size vertices: the min_cluster rule is applied to the
-// part, not to its core. Boundaries such pieces drew are left out of the yardstick
+// part, not to its core. Such a piece must differ from its sides by more than the noise leaves
+// one point (sqrt(noise_per_pair)), not by t_transf: t_transf is a step's tolerance, and the
+// noise rule has already found the sides rigid up to the noise and their union not. Boundaries
+// such pieces drew are left out of the yardstick
 // (leave_out_of_yardstick): the noise paid for them, and a neck that moves nearly with the head
 // would otherwise price every later split against the little that neck and head differ by.
 //
@@ -64,7 +67,8 @@ struct Split {
   int between = -1;      // a piece between two clusters: the other one (-1 for a split)
   bool within_noise = false;  // paid by leaving its sides rigid up to the noise, not by the yardstick
   int first_frame = 0;   // the step i after which the two pieces' motions since frame 0 first
-                         // differ by more than t_transf (RMS over the smaller piece)
+                         // differ by more than t_transf (RMS over the smaller piece; for a split
+                         // within_noise, by more than the noise leaves one point)
   double gain = 0.0;     // squared error removed by the split
   int weakest[2] = {-1, -1};  // the adjacent pair whose merge loses least ...
   double loss = 0.0;     // ... and what it loses: the yardstick the gain must pass
@@ -108,11 +112,12 @@ class PartSplit {
   std::set<std::pair<int, int>> adjacent_moving_pairs() const;
   void start_candidates(const std::set<std::pair<int, int>>& pairs);
   bool reassign(Candidate& c);
-  double gain_of(const Candidate& c, bool any_piece_size = false) const;
+  double gain_of(const Candidate& c, bool noise_paid = false) const;
   double upper_bound(const Candidate& c) const;
   bool rigid_within_noise(const Candidate& c) const;
   bool could_never_pay(const Candidate& c) const;
   int frames_apart() const;
+  double apart_level(bool noise_paid) const;
   double noise_budget(const Candidate& c) const;
   void price_merges(const std::set<std::pair<int, int>>& pairs);
   void decide();
