@@ -14,10 +14,10 @@
 using namespace meshseq;
 
 namespace {
-// Frames 1..count: everything translates by 0.1 f along z; x >= 8 also turns by `turn` f rad
-// about the line x = 7.5 (y axis direction); Gaussian noise of sigma per coordinate on top.
+// Frames 1..count: everything translates by 0.1 f along z; x >= joint + 0.5 also turns by `turn`
+// f rad about the line x = joint (y axis direction); Gaussian noise of sigma per coordinate on top.
 std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m, int count = 4, double turn = 0.02,
-                                                    double sigma = 0.0) {
+                                                    double sigma = 0.0, double joint = 7.5) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> g(0.0, sigma > 0.0 ? sigma : 1.0);
   std::vector<std::vector<Eigen::Vector3d>> out;
@@ -25,8 +25,8 @@ std::vector<std::vector<Eigen::Vector3d>> frames_of(const TriangleMesh& m, int c
     const Eigen::Matrix3d R = Eigen::AngleAxisd(turn * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
     std::vector<Eigen::Vector3d> X = m.V;
     for (auto& x : X) {
-      if (x.x() >= 8.0) {
-        const Eigen::Vector3d c(7.5, x.y(), 0);
+      if (x.x() >= joint + 0.5) {
+        const Eigen::Vector3d c(joint, x.y(), 0);
         x = R * (x - c) + c;
       }
       x.z() += 0.1 * f;
@@ -54,11 +54,16 @@ std::vector<int> sliding_middle_labels(const TriangleMesh& m) {
   return labels;
 }
 
-PartSplit search(const TriangleMesh& m, const std::vector<int>& labels, int clusters) {
+// A search of the rigid clusters `labels` (ids 0 .. clusters - 1) over `frames` to its end;
+// the options as PartSplit's.
+PartSplit run_search(const TriangleMesh& m, const std::vector<int>& labels, int clusters,
+                     const std::vector<std::vector<Eigen::Vector3d>>& frames, std::size_t min_size, double t_transf,
+                     double noise_per_pair = 0.0, bool sized_by_relaxation = false, std::set<int> left_out = {}) {
   std::map<int, ClusterKind> kinds;
   for (int c = 0; c < clusters; ++c) kinds[c] = ClusterKind::rigid;
-  PartSplit s(Adjacency(m.V.size(), m.F), labels, kinds, m.V, clusters, 3, 0.05);
-  const auto frames = frames_of(m);
+  PartSplit s(Adjacency(m.V.size(), m.F), labels, kinds, m.V, clusters, min_size, t_transf, 10, noise_per_pair);
+  s.sized_by_relaxation(sized_by_relaxation);
+  s.leave_out_of_yardstick(std::move(left_out));
   bool more = true;
   for (int pass = 0; more && pass < 20; ++pass) {
     for (const auto& X : frames) s.add_frame(X);
@@ -66,6 +71,10 @@ PartSplit search(const TriangleMesh& m, const std::vector<int>& labels, int clus
   }
   CHECK_FALSE(more);
   return s;
+}
+
+PartSplit search(const TriangleMesh& m, const std::vector<int>& labels, int clusters) {
+  return run_search(m, labels, clusters, frames_of(m), 3, 0.05);
 }
 }  // namespace
 
@@ -202,33 +211,24 @@ TEST_CASE("On the steps of a registered sequence one step apart is one pair's er
   }
 }
 
-TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is made whatever the yardstick", "[split]") {
-  // Two clusters: x <= 5 translating along z, and x > 5, whose end x >= 8 also turns about the
-  // line x = 7.5 (0.05 f rad); positions of frames 1..6 carry Gaussian noise of sigma 0.002.
-  // Merging the two clusters is the only merge, and it costs more than cutting the turning end
-  // gains, so the yardstick refuses; the cut leaves both sides rigid up to the noise.
+namespace {
+// Two clusters of the 12-column strip: x <= 5 translating along z, and x > 5, whose end x >= 8
+// also turns about the line x = 7.5 (0.05 f rad); positions of frames 1..6 carry Gaussian noise
+// of sigma 0.002. Searched with `t_transf`: the yardstick alone refuses, and the noise pays for
+// the cut at the joint, the turning end on one side and 5 < x < 8 on the other (which side takes
+// the new id is the seed's business). Returns the split.
+Split noise_cut_at_the_joint(double t_transf) {
   const TriangleMesh m = test::grid(12, 2);
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 5 ? 0 : 1;
   const double sigma = 0.002;
   const auto frames = frames_of(m, 6, 0.05, sigma);
-  auto run = [&](double noise_per_pair) {
-    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 3,
-                0.05, 10, noise_per_pair);
-    bool more = true;
-    for (int pass = 0; more && pass < 20; ++pass) {
-      for (const auto& X : frames) s.add_frame(X);
-      more = s.end_pass();
-    }
-    return s;
-  };
+  auto run = [&](double noise_per_pair) { return run_search(m, labels, 2, frames, 3, t_transf, noise_per_pair); };
   CHECK_FALSE(run(0.0).split());  // the yardstick alone refuses
   const PartSplit s = run(3.0 * sigma * sigma);  // frame 0 exact: 3 sigma^2 a point pair
   REQUIRE(s.split());
   CHECK(s.split()->within_noise);
   CHECK(s.split()->parent == 1);
-  // The cut is at the joint: the turning end on one side, 5 < x < 8 on the other (which side
-  // takes the new id is the seed's business).
   const int far = s.labels()[m.V.size() - 1];  // x = 12
   const int near = s.labels()[6 * 3];          // x = 6
   CHECK(far != near);
@@ -236,6 +236,14 @@ TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is m
     const double x = m.V[v].x();
     CHECK(s.labels()[v] == (x <= 5 ? 0 : x >= 8 ? far : near));
   }
+  return *s.split();
+}
+}  // namespace
+
+TEST_CASE("Under noise, a split that leaves its sides rigid up to the noise is made whatever the yardstick", "[split]") {
+  // Merging the two clusters is the only merge, and it costs more than cutting the turning end
+  // gains, so the yardstick refuses; the cut leaves both sides rigid up to the noise.
+  noise_cut_at_the_joint(0.05);
 }
 
 TEST_CASE("A piece the noise pays for may be smaller than min_size when a relaxation sizes it", "[split]") {
@@ -248,33 +256,8 @@ TEST_CASE("A piece the noise pays for may be smaller than min_size when a relaxa
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 3 ? 0 : 1;
   const double sigma = 0.002;
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g(0.0, sigma);
-  std::vector<std::vector<Eigen::Vector3d>> frames;
-  for (int f = 1; f <= 6; ++f) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    std::vector<Eigen::Vector3d> X = m.V;
-    for (auto& x : X) {
-      if (x.x() >= 10.0) {
-        const Eigen::Vector3d c(9.5, x.y(), 0);
-        x = R * (x - c) + c;
-      }
-      x.z() += 0.1 * f;
-      x += Eigen::Vector3d(g(rng), g(rng), g(rng));
-    }
-    frames.push_back(X);
-  }
-  auto run = [&](bool sized) {
-    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 12,
-                0.05, 10, 3.0 * sigma * sigma);
-    s.sized_by_relaxation(sized);
-    bool more = true;
-    for (int pass = 0; more && pass < 20; ++pass) {
-      for (const auto& X : frames) s.add_frame(X);
-      more = s.end_pass();
-    }
-    return s;
-  };
+  const auto frames = frames_of(m, 6, 0.05, sigma, 9.5);
+  auto run = [&](bool sized) { return run_search(m, labels, 2, frames, 12, 0.05, 3.0 * sigma * sigma, sized); };
   CHECK_FALSE(run(false).split());
   const PartSplit s = run(true);
   REQUIRE(s.split());
@@ -294,17 +277,7 @@ TEST_CASE("The yardstick leaves out the boundaries of the clusters it is told to
   std::vector<int> labels(m.V.size());
   for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 2 ? 0 : m.V[v].x() <= 4 ? 1 : 2;
   const auto frames = frames_of(m);
-  auto run = [&](std::set<int> left_out) {
-    PartSplit s(Adjacency(m.V.size(), m.F), labels,
-                {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}, {2, ClusterKind::rigid}}, m.V, 3, 3, 0.05);
-    s.leave_out_of_yardstick(std::move(left_out));
-    bool more = true;
-    for (int pass = 0; more && pass < 20; ++pass) {
-      for (const auto& X : frames) s.add_frame(X);
-      more = s.end_pass();
-    }
-    return s;
-  };
+  auto run = [&](std::set<int> left_out) { return run_search(m, labels, 3, frames, 3, 0.05, 0.0, false, left_out); };
   const PartSplit priced = run({});
   REQUIRE(priced.split());
   CHECK(priced.split()->parent == 2);
@@ -315,36 +288,8 @@ TEST_CASE("The yardstick leaves out the boundaries of the clusters it is told to
 }
 
 TEST_CASE("A piece the noise pays for must be apart by more than the noise, not by t_transf", "[split]") {
-  // The strip of the noise test above (the end x >= 8 turns 0.05 f rad, noise sigma 0.002),
-  // searched with a t_transf of 10, far above any motion of it (a step's tolerance of a
-  // sequence whose steps are long): the noise still pays for the cut at the joint, which is
-  // apart by more than the noise leaves one point; the yardstick alone asks t_transf, and
-  // refuses.
-  const TriangleMesh m = test::grid(12, 2);
-  std::vector<int> labels(m.V.size());
-  for (std::size_t v = 0; v < m.V.size(); ++v) labels[v] = m.V[v].x() <= 5 ? 0 : 1;
-  const double sigma = 0.002;
-  const auto frames = frames_of(m, 6, 0.05, sigma);
-  auto run = [&](double noise_per_pair) {
-    PartSplit s(Adjacency(m.V.size(), m.F), labels, {{0, ClusterKind::rigid}, {1, ClusterKind::rigid}}, m.V, 2, 3,
-                10.0, 10, noise_per_pair);
-    bool more = true;
-    for (int pass = 0; more && pass < 20; ++pass) {
-      for (const auto& X : frames) s.add_frame(X);
-      more = s.end_pass();
-    }
-    return s;
-  };
-  CHECK_FALSE(run(0.0).split());
-  const PartSplit s = run(3.0 * sigma * sigma);
-  REQUIRE(s.split());
-  CHECK(s.split()->within_noise);
-  CHECK(s.split()->first_frame == 0);  // apart from the first frame on
-  const int far = s.labels()[m.V.size() - 1];
-  const int near = s.labels()[6 * 3];
-  CHECK(far != near);
-  for (std::size_t v = 0; v < m.V.size(); ++v) {
-    const double x = m.V[v].x();
-    CHECK(s.labels()[v] == (x <= 5 ? 0 : x >= 8 ? far : near));
-  }
+  // The same strip searched with a t_transf of 10, far above any motion of it (a step's
+  // tolerance of a sequence whose steps are long): the noise still pays for the cut at the
+  // joint, apart by more than the noise leaves one point from the first frame on.
+  CHECK(noise_cut_at_the_joint(10.0).first_frame == 0);
 }

@@ -24,20 +24,33 @@ Params params() {
 // A strip of 40 x 2 quads (123 vertices) translating by (0, 0, 1) a step for two steps, segmented
 // with E_T average, t_transf 0.1 and min_cluster 0.1 (13 vertices); at step 1 the vertices whose
 // frame-0 x `further` picks move 0.3 further. Returns the cluster of vertex 0 after step 0.
-template <class Pick>
-int translate_then_part(Segmenter& seg, const TriangleMesh& m, Pick further) {
+// The two steps of that motion, each given to take(step, X, D).
+template <class Pick, class Take>
+void translate_then_part_steps(const TriangleMesh& m, Pick further, Take take) {
   std::vector<Eigen::Vector3d> X = m.V;
-  int first = -1;
   for (int step = 0; step < 2; ++step) {
     std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
     if (step == 1)
       for (std::size_t v = 0; v < X.size(); ++v)
         if (further(m.V[v].x())) D[v].z() += 0.3;
-    seg.add_step(X, D);
-    if (step == 0) first = seg.labels()[0];
+    take(step, X, D);
     for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
   }
+}
+template <class Pick>
+int translate_then_part(Segmenter& seg, const TriangleMesh& m, Pick further) {
+  int first = -1;
+  translate_then_part_steps(m, further, [&](int step, const auto& X, const auto& D) {
+    seg.add_step(X, D);
+    if (step == 0) first = seg.labels()[0];
+  });
   return first;
+}
+// The refit (begin_refit, refit_step) over the same two steps.
+template <class Pick>
+void refit_translate_then_part(Segmenter& seg, const TriangleMesh& m, Pick further) {
+  seg.begin_refit();
+  translate_then_part_steps(m, further, [&](int, const auto& X, const auto& D) { seg.refit_step(X, D); });
 }
 Params average_params() {
   Params p = params();
@@ -288,16 +301,7 @@ TEST_CASE("A cluster dated earlier over the sequence moves its record, event and
     if (e.cluster == far && e.type == Event::Type::created) found = e.frame == 0;
   }
   CHECK(found);
-  seg.begin_refit();
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 2; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    if (step == 1)
-      for (std::size_t v = 0; v < X.size(); ++v)
-        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
-    seg.refit_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  refit_translate_then_part(seg, m, [](double x) { return x >= 36.0; });
   const auto& motions = seg.clusters()[far].motions;
   REQUIRE(motions.size() == 2);
   CHECK(motions[0].frame == 0);
@@ -324,16 +328,7 @@ TEST_CASE("A piece cut over the sequence and dated earlier moves with its parent
   seg.apply_split(labels, s);
   seg.apply_dates({DateChange{s.piece, 1, 0, 3.0}});
   CHECK(seg.clusters()[s.piece].first_frame == 0);
-  seg.begin_refit();
-  std::vector<Eigen::Vector3d> X = m.V;
-  for (int step = 0; step < 2; ++step) {
-    std::vector<Eigen::Vector3d> D(X.size(), Eigen::Vector3d(0, 0, 1));
-    if (step == 1)
-      for (std::size_t v = 0; v < X.size(); ++v)
-        if (m.V[v].x() >= 36.0) D[v].z() += 0.3;
-    seg.refit_step(X, D);
-    for (std::size_t v = 0; v < X.size(); ++v) X[v] += D[v];
-  }
+  refit_translate_then_part(seg, m, [](double x) { return x >= 36.0; });
   const auto& motions = seg.clusters()[s.piece].motions;
   REQUIRE(motions.size() == 2);
   CHECK(motions[1].frame == 1);
