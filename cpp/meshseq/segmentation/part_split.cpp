@@ -297,9 +297,10 @@ int PartSplit::frames_apart() const { return steps_ ? kStepsApart : 1; }
 double PartSplit::gain_of(const Candidate& c, bool noise_paid) const {
   const bool any_piece_size = noise_paid && sized_by_relaxation_;
   if (c.best.empty()) return -std::numeric_limits<double>::infinity();
-  for (int j = 0; j < c.sides(); ++j)
-    if (!(any_piece_size && j == 1) && static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j)) < min_size_)
-      return -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < c.sides(); ++j) {
+    const auto size = static_cast<std::size_t>(std::count(c.best.begin(), c.best.end(), j));
+    if (size < min_size_ && !(any_piece_size && j == 1)) return -std::numeric_limits<double>::infinity();
+  }
   const double level = apart_level(noise_paid);
   const auto apart = std::count_if(c.best_diff.begin(), c.best_diff.end(), [&](double x) { return x > level; });
   if (apart < frames_apart()) return -std::numeric_limits<double>::infinity();

@@ -20,9 +20,9 @@
 // part, not to its core. Such a piece must differ from its sides by more than the noise leaves
 // one point (sqrt(noise_per_pair)), not by t_transf: t_transf is a step's tolerance, and the
 // noise rule has already found the sides rigid up to the noise and their union not. Boundaries
-// such pieces drew are left out of the yardstick
-// (leave_out_of_yardstick): the noise paid for them, and a neck that moves nearly with the head
-// would otherwise price every later split against the little that neck and head differ by.
+// such pieces drew are left out of the yardstick (leave_out_of_yardstick): the noise paid for
+// them, and a neck that moves nearly with the head would otherwise price every later split
+// against the little that neck and head differ by.
 //
 // Gain and loss are in the reconstruction figure itself: the sum over frames 1 .. N-1 and
 // vertices of |M_c(f)(x0) - x_f|^2, with M_c(f) the motion of c's kind (identity, rigid or
