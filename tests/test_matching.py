@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from meshseq import _core, synthetic
 from meshseq.io.frames import FrameSource
+from meshseq.matching import blas as matching_blas
 from meshseq.matching import sequence as matching_sequence
 from meshseq.matching.cpd import deformable_cpd, reduce_points, vertex_areas
 from meshseq.matching.pair import MatchOptions, PairMatch, flipped_area, match_pair, predicted_motion
@@ -669,10 +670,10 @@ def test_the_matching_is_the_same_in_workers_and_in_this_process(tmp_path):
     maps and displacements to the bit, as both register on one BLAS thread (on several, the sums
     round otherwise), and this process's BLAS threads as they were after."""
     seq = synthetic.unconstrained_tube(frames=4, vertices=600, seed=0)
-    before = [n for _, n in matching_sequence.blas_threads()]
+    before = [n for _, n in matching_blas.blas_threads()]
     apart = match_sequence(FrameSource(seq.frames), MatchOptions(workers=2), str(tmp_path / "w2"))
     here = match_sequence(FrameSource(seq.frames), MatchOptions(workers=1), str(tmp_path / "w1"))
-    assert [n for _, n in matching_sequence.blas_threads()] == before
+    assert [n for _, n in matching_blas.blas_threads()] == before
     for i in range(len(apart)):
         assert np.array_equal(apart.map(i), here.map(i)) and np.array_equal(apart.displacement(i), here.displacement(i))
 
@@ -683,10 +684,10 @@ def test_a_pair_matched_alone_is_the_pair_of_the_sequence(tmp_path):
     process's BLAS threads are as they were after."""
     seq = synthetic.unconstrained_tube(frames=3, vertices=600, seed=0)
     store = match_sequence(FrameSource(seq.frames), MatchOptions(workers=2), str(tmp_path / "m"))
-    before = [n for _, n in matching_sequence.blas_threads()]
+    before = [n for _, n in matching_blas.blas_threads()]
     (V, F), (Vn, Fn) = seq.frames[0], seq.frames[1]
     alone = match_pair(V, F, Vn, Fn, MatchOptions())
-    assert [n for _, n in matching_sequence.blas_threads()] == before
+    assert [n for _, n in matching_blas.blas_threads()] == before
     assert np.array_equal(alone.map, store.map(0)) and np.array_equal(alone.displacement, store.displacement(0))
 
 

@@ -3,7 +3,7 @@
 A registration sums in another order on several BLAS threads, so that one pair matched on all
 of them and the same pair in a worker on one would round apart (displacements 1e-4 of the
 diagonal apart on average, 1 % at worst, on a 5-frame tube). Every registration therefore runs
-on one thread (one_blas_thread in match_pair, single_blas_thread in a worker of the pool): the
+on one thread (one_blas_thread, in match_pair: in this process or a worker of the pool): the
 same to the bit wherever it runs. One thread is no slower on a pair (the horse pair: 1.0-1.2 s
 either way; its sums are small, the closest-point queries take their own threads).
 """
@@ -49,11 +49,6 @@ def blas_threads(n: int | None = None) -> list:
                     set_fn(n)
                 break
     return before
-
-
-def single_blas_thread() -> None:
-    """Ask every OpenBLAS loaded in this process to use one thread (best effort)."""
-    blas_threads(1)
 
 
 @contextmanager

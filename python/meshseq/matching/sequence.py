@@ -26,7 +26,6 @@ import numpy as np
 from ..cores import cores, may_start_processes
 from ..io.frames import FrameSource, read_mesh
 from ..progress import Progress
-from .blas import blas_threads, one_blas_thread, single_blas_thread  # noqa: F401
 from .denoise import smoothing_iterations
 from .options import RegistrationWarning  # noqa: F401  (warned here, defined apart)
 from .pair import MatchOptions, match_pair, predicted_motion
@@ -78,11 +77,11 @@ def _work_predicted(task):
 
 
 def _worker_init() -> None:
-    """A worker process of the pool: one BLAS thread and one thread for the patches'
-    closest-point queries, since the workers already fill the cores."""
+    """A worker process of the pool: one thread for the patches' closest-point queries, since
+    the workers already fill the cores (match_pair registers on one BLAS thread wherever it
+    runs)."""
     from . import patches
 
-    single_blas_thread()
     patches.THREADS = 1
 
 
@@ -134,8 +133,7 @@ def retry_failed(src: FrameSource, options: MatchOptions, store: MatchDir, tried
         i = q["pair"]
         if not q["failed"] or i == 0 or (i in tried and i - 1 not in replaced):
             continue
-        with one_blas_thread():  # as the workers: the same results on any number of cores
-            _, m, _ = _work_predicted(_predicted_task(src, store, i, options))
+        _, m, _ = _work_predicted(_predicted_task(src, store, i, options))
         m.quality["retried"] = True
         if _score({"failed": m.failed, **m.quality}) < _score(q):
             store.put(i, m)
@@ -147,13 +145,12 @@ def _pool(work, tasks: list, options: MatchOptions, label: str, progress: bool, 
     bar = Progress(label, len(tasks), progress)
     n = _workers(options, len(tasks))
     if n == 1 or not may_start_processes():
-        with one_blas_thread():  # as the workers: the same results
-            for result in map(work, tasks):
-                take(*result)
-                bar.step()
+        for result in map(work, tasks):
+            take(*result)
+            bar.step()
     else:
         # fork where there is one: spawned (and fork-server) workers would re-run the
-        # caller's main script. Each worker then runs one thread (_worker_init).
+        # caller's main script. Each worker then runs one thread (_worker_init, match_pair).
         method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
         with ProcessPoolExecutor(n, mp_context=mp.get_context(method), initializer=_worker_init) as pool:
             for result in pool.map(work, tasks):

@@ -55,7 +55,8 @@ def tries(run: Callable[[int], object], ks: list[int], first, progress: bool = F
     """{k: run(k)} for every k of ks, first for k = 1 (already done). The tries are independent,
     so they run in parallel worker processes (forked, as the matching's: each holds one try's
     segmentation) when there are two or more, more than one core and this process may start
-    processes (not a daemon); the results are the same as one after the other. run(k) must return a Segmentation whose frames are first's."""
+    processes (not a daemon); the results are the same as one after the other. run(k) must
+    return a Segmentation whose frames are first's."""
     global _RUN
     runs = {1: first}
     todo = [k for k in ks if k != 1]
