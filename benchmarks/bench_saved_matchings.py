@@ -103,17 +103,13 @@ def matched(name: str, make, cache: str):
     return frames, truth, os.path.join(folder, "m")
 
 
-def dynamic_horse_labels(cache: str) -> np.ndarray | None:
-    """The dynamic horse's frame-0 labels with the defaults (kept in cache)."""
-    path = os.path.join(cache, "horse_dynamic_labels.npy")
-    if os.path.exists(path):
-        return np.load(path)
+def dynamic_horse_labels() -> np.ndarray | None:
+    """The dynamic horse's frame-0 labels with the defaults, segmented by this build (about 2 s):
+    the reference moves with the code, so it is not kept with the matchings."""
     d = data_dir("horse-gallop")
     if d is None:
         return None
-    labels = meshseq.segment(sorted(glob.glob(os.path.join(d, "*.obj")))).labels[0]
-    np.save(path, labels)
-    return labels
+    return meshseq.segment(sorted(glob.glob(os.path.join(d, "*.obj")))).labels[0]
 
 
 def main():
@@ -140,7 +136,7 @@ def main():
         line = f"{name}: {len(r.final_clusters)} clusters, {wall:.1f} s, labels {checksum}"
         if "origs" in truth:
             if horse is None:
-                horse = dynamic_horse_labels(args.cache)
+                horse = dynamic_horse_labels()
             ari = np.mean([meshseq.adjusted_rand_index(r.labels[k], horse[o]) for k, o in enumerate(truth["origs"])])
             line += f", ARI against the dynamic horse {ari:.4f}"
         elif "parts" in truth:
